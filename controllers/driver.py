@@ -14,7 +14,11 @@ deviation" loop of Weir & McRuer (1968):
    ``2 e / (v T_p)^2`` (the second-order term of the prediction), i.e. a road-wheel
    angle ``L 2 e / (v T_p)^2`` on the kinematic car, plus the path's own curvature
    ``L kappa_path`` as feed-forward.  ``gain`` scales the feedback (1 = MacAdam's
-   optimal single-preview gain on the kinematic car).
+   optimal single-preview gain on the kinematic car).  The feed-forward is the steady-state
+   steer of the linear car, ``(L + K v^2) kappa_path`` with ``K`` the car's understeer
+   gradient (:func:`vehicle.chassis.understeer_gradient`): MacAdam's driver previews with an
+   internal model of the vehicle's dynamics, not of its kinematics, so in a steady turn he
+   holds the lane instead of settling ``K a_y (v T_p)^2 / (2 L gain)`` outside it.
 3. Human limits: the command goes through a pure reaction delay ``tau`` (a ring buffer),
    a first-order neuromuscular lag ``T_n`` and a steering-wheel rate limit.
 
@@ -23,6 +27,8 @@ signed radius ``R`` (positive: turning left) tangent to the x axis at the origin
 centre at ``(0, y0 + R)``.
 
 The pedal is as before: the closed loop applies the scenario's demand (``scenarios/``).
+With ``driver.hold_speed`` the accelerator holds the initial speed until the brake demand
+(:func:`speed_hold`, through the traction motors), and is released when braking starts.
 
 Parameters (``DP_*``, SI; values and sources in ``controllers/params/driver.yaml``)
 and state (``DS_*``: the delayed commands and the lagged output) are float64 arrays, so
@@ -52,12 +58,18 @@ DP_WHEELBASE = 7    # m
 DP_PATH_RADIUS = 8  # m, signed; 0 = straight
 DP_PATH_Y0 = 9      # m, lateral offset of the path at x = 0
 DP_MAX_ANGLE = 10   # rad, steering-wheel angle the driver never exceeds
-N_DP = 11
+DP_UNDERSTEER = 11  # rad / (m/s^2), the car's understeer gradient (the driver's internal model)
+DP_HOLD_ON = 12     # 1: the accelerator holds DP_HOLD_V until the brake demand
+DP_HOLD_V = 13      # m/s, the speed held
+DP_HOLD_TAU = 14    # s, proportional time constant of the speed hold
+DP_HOLD_TI = 15     # s, its integral time
+N_DP = 16
 
 DS_OUT = 0          # rad, steering-wheel angle applied (after lag and rate limit)
 DS_HEAD = 1         # ring-buffer write position
-DS_BUF = 2          # start of the ring buffer of delayed commands
-N_DS_MIN = 3
+DS_HOLD_I = 2       # m, integral of the speed error of the speed hold
+DS_BUF = 3          # start of the ring buffer of delayed commands
+N_DS_MIN = 4
 
 # file key -> (index, factor to SI, lowest, highest).  The ranges bound what a human
 # driver model can mean, wider than MacAdam's (2003) measured bands (driver.yaml) so that
@@ -77,6 +89,10 @@ _SCHEMA = {
     "feedback_gain": (DP_GAIN, 1.0, 0.0, 10.0),
     # 10 deg to 1000 deg: from a nearly locked column to about 2.8 turns each way
     "max_steering_wheel_angle_deg": (DP_MAX_ANGLE, math.pi / 180.0, 10.0, 1000.0),
+    # the accelerator's speed hold: 0.05 s (a cruise control) to 10 s (a driver who hardly
+    # minds the speed); integral time 0.1 s to 60 s
+    "speed_hold_time_constant_s": (DP_HOLD_TAU, 1.0, 0.05, 10.0),
+    "speed_hold_integral_time_s": (DP_HOLD_TI, 1.0, 0.1, 60.0),
 }
 
 
@@ -114,8 +130,14 @@ def with_overrides(values: dict, overrides: dict | None, path=DRIVER_FILE) -> di
 
 
 def pack_driver(values: dict, steering_ratio: float, wheelbase: float, *, on: bool,
-                path_radius: float = 0.0, path_y0: float = 0.0) -> np.ndarray:
-    """The packed ``DP_*`` array from file-unit ``values`` (:func:`load_driver_params`)."""
+                path_radius: float = 0.0, path_y0: float = 0.0,
+                understeer: float = 0.0, hold_speed: float | None = None) -> np.ndarray:
+    """The packed ``DP_*`` array from file-unit ``values`` (:func:`load_driver_params`).
+
+    ``understeer``: the car's understeer gradient ``K`` (rad per m/s^2,
+    :func:`vehicle.chassis.understeer_gradient`), which the driver's feed-forward uses
+    (0: the kinematic car).  ``hold_speed`` [m/s]: the speed the accelerator holds until
+    the brake demand (:func:`speed_hold`; None: no accelerator)."""
     dp = np.zeros(N_DP)
     for k, (i, f, _lo, _hi) in _SCHEMA.items():
         dp[i] = values[k] * f
@@ -124,6 +146,10 @@ def pack_driver(values: dict, steering_ratio: float, wheelbase: float, *, on: bo
     dp[DP_WHEELBASE] = wheelbase
     dp[DP_PATH_RADIUS] = path_radius
     dp[DP_PATH_Y0] = path_y0
+    dp[DP_UNDERSTEER] = understeer
+    if hold_speed is not None:
+        dp[DP_HOLD_ON] = 1.0
+        dp[DP_HOLD_V] = hold_speed
     return dp
 
 
@@ -134,6 +160,25 @@ def driver_init(dp: np.ndarray, dt: float, steer0: float = 0.0) -> np.ndarray:
     ds[DS_OUT] = steer0
     ds[DS_BUF:] = steer0
     return ds
+
+
+@njit(cache=True)
+def speed_hold(ds, dp, vx, mass, dt):
+    """The accelerator before the brake demand: the tractive force [N] a driver asks of the
+    motors to hold the speed ``DP_HOLD_V`` (0 when the hold is off).
+
+    A PI law on the speed error, ``F = m (e / tau + int(e) / (tau T_i))``: on the car
+    ``dv/dt = F / m - d`` it closes to ``s^2 + s / tau + 1 / (tau T_i)``, critically damped
+    at the shipped ``tau = 0.5 s``, ``T_i = 2 s`` (1 rad/s), and the integral takes the
+    resistances (rolling, air, the cornering drag of a turn) out of the steady state, as
+    ISO 7975's steady-state circular run before braking asks.  Updates ``ds`` in place.
+    """
+    if dp[DP_HOLD_ON] < 0.5:
+        return 0.0
+    e = dp[DP_HOLD_V] - vx
+    ds[DS_HOLD_I] += e * dt
+    tau = dp[DP_HOLD_TAU]
+    return mass * (e / tau + ds[DS_HOLD_I] / (tau * dp[DP_HOLD_TI]))
 
 
 @njit(cache=True)
@@ -177,7 +222,10 @@ def driver_step(ds, x, y, yaw, vx, vy, yaw_rate, dp, dt):
         py = y + tp * v * s + 0.5 * tp * tp * an * c
         e = path_error(px, py, dp)
         L = dp[DP_WHEELBASE]
-        delta = L * path_curvature(dp) + dp[DP_GAIN] * L * 2.0 * e / (v * tp) ** 2
+        # feed-forward: the steady-state steer of the path's curvature at this speed, on
+        # the driver's internal (linear, understeering) model of the car; 0 on a straight
+        delta = ((L + dp[DP_UNDERSTEER] * v * v) * path_curvature(dp)
+                 + dp[DP_GAIN] * L * 2.0 * e / (v * tp) ** 2)
         cmd = delta * dp[DP_RATIO]
         lim = dp[DP_MAX_ANGLE]
         cmd = min(max(cmd, -lim), lim)

@@ -93,8 +93,8 @@ def _closed_loop(xv, pv, road, xc, cp, cs, gains, abst, ap, abs_on, abs_slip, t_
 
 # rows of the (_N_VEC4, 4) scratch block: one 4-vector (per corner) each
 (_V, _P_REF, _P_DRV, _MU, _TB, _TB_ACC, _TD, _OMEGA, _MP, _MX, _MV, _MI, _P_FRIC, _T_REG,
- _ABS_ACT, _T_BK) = range(16)
-_N_VEC4 = 16
+ _ABS_ACT, _T_BK, _T_HOLD) = range(17)
+_N_VEC4 = 17
 
 
 @njit(cache=True)
@@ -152,6 +152,7 @@ def _loop(xv, pv, road, xc, cp, cs, gains, abst, ap, abs_on, abs_slip, t_start, 
     t_reg = vec4[_T_REG]
     abs_act = vec4[_ABS_ACT]
     t_bk = vec4[_T_BK]
+    t_hold = vec4[_T_HOLD]
     mu[:] = 1.0
     p_batt = 0.0
     dt_v = dt * subs
@@ -206,6 +207,13 @@ def _loop(xv, pv, road, xc, cp, cs, gains, abst, ap, abs_on, abs_slip, t_start, 
             xv[ch.STEER_SW] = drv.driver_step(ds, xv[ch.POS_X], xv[ch.POS_Y], xv[ch.YAW],
                                               xv[ch.VX], xv[ch.VY], xv[ch.YAW_RATE], dp,
                                               dt_ecu)
+            # the accelerator until the brake demand (driver.hold_speed), then released
+            if dp[drv.DP_HOLD_ON] > 0.5:
+                if t < t_start:
+                    pw.drive_torques(pt, drv.speed_hold(ds, dp, xv[ch.VX], pv[ch.P_M], dt_ecu),
+                                     pv[ch.P_RW], omega, t_hold)
+                else:
+                    t_hold[:] = 0.0
         c_ecu += 1
         if c_ecu == ecu_every:
             c_ecu = 0
@@ -238,7 +246,7 @@ def _loop(xv, pv, road, xc, cp, cs, gains, abst, ap, abs_on, abs_slip, t_start, 
             p_batt = 0.0
             for i in range(4):
                 w = xv[ch.OMEGA + i]
-                td[i] = -t_reg[i] if w > 0.0 else 0.0
+                td[i] = (-t_reg[i] if w > 0.0 else 0.0) + t_hold[i]
                 p_batt += t_reg[i] * max(w, 0.0)
             p_batt *= pt[pw.PT_ETA]
             e_regen[0] += p_batt * dt_v
@@ -477,7 +485,13 @@ def simulate(sc: Scenario, rest_hold: float = 0.2, v_rest: float = 0.01,
         xv[ch.STEER_SW] = float(pv[ch.P_STEER_RATIO]) * L / sc.path_radius
     dp = drv.pack_driver(drv.with_overrides(pr["driver"], dict(sc.steering_params)),
                          float(pv[ch.P_STEER_RATIO]), L, on=sc.steering != "none",
-                         path_radius=sc.path_radius, path_y0=sc.path_offset)
+                         path_radius=sc.path_radius, path_y0=sc.path_offset,
+                         understeer=(ch.understeer_gradient(pv) if sc.path_radius != 0.0
+                                     else 0.0),
+                         hold_speed=sc.v0 if sc.hold_speed else None)
+    if sc.hold_speed and pr["pt"][pw.PT_N_MOTORS] == 0.0:
+        raise InputError(sc.source, "driver.hold_speed", "the vehicle file has no powertrain "
+                         "section: no motors to hold the speed with")
     ds = drv.driver_init(dp, float(ap[ab.AP_CYCLE_TIME]), float(xv[ch.STEER_SW]))
     xc = co.rest_state(4)
     cs = np.zeros((4, pid.N_CC))

@@ -45,6 +45,19 @@ def mfdd_r13(t, x, v, v0=None):
     return float((vb**2 - ve**2) / (25.92 * (se - sb)))
 
 
+def path_length(x, y):
+    """Distance travelled along the trajectory [m] at each sample, from 0: the sum of the
+    chords between successive earth-frame CoG positions ``(x, y)``.  On a straight stop
+    with no lateral motion it is ``x - x[0]`` (to rounding); in a turn (ISO 7975) it is the
+    arc the car runs, where ``x`` alone would count the distance along one earth axis."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    s = np.empty_like(x)
+    if x.size:
+        s[0] = 0.0
+        np.cumsum(np.hypot(np.diff(x), np.diff(y)), out=s[1:])
+    return s
+
+
 def stop_time(t, v, v_stop=0.01):
     """First time the speed falls to ``v_stop`` [m/s] (interpolated), NaN if it never does."""
     return _first_crossing(t, v, v_stop)

@@ -25,6 +25,7 @@ from dehb_io import NullBecause, json_safe
 from scenarios.metrics import (
     heading_error,
     mfdd_r13,
+    path_length,
     stop_time,
     stopping_distance,
     wheel_lock_intervals,
@@ -99,7 +100,10 @@ def summarise(trace: dict[str, np.ndarray], meta: RunMeta,
     depends on the machine or the clock: the same scenario gives the same bytes.
     ``utilisation``: per corner friction utilisation (:meth:`Result.friction_utilisation`),
     ``None`` in the summary when not given."""
-    t, x, v = trace["t_s"], trace["x_m"], trace["vx_mps"]
+    t, v = trace["t_s"], trace["vx_mps"]
+    # distances along the car's trajectory (R13-H: the distance the vehicle travels), the
+    # same as x on a straight stop and the arc in a turn
+    x = path_length(trace["x_m"], trace["y_m"])
     t0 = meta.t_brake_start_s
     v0 = float(np.interp(t0, t, v))
     mfdd = mfdd_r13(t, x, v, v0=v0)

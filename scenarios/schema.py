@@ -159,6 +159,9 @@ class Driver(_Section):
         "driver (controllers/driver.py)")
     steering_params: dict[str, float] = Field(
         default_factory=dict, description="overrides of controllers/params/driver.yaml")
+    hold_speed: bool = Field(False, description="the accelerator holds the initial speed "
+                             "through the traction motors until the brake demand (a steady "
+                             "state before braking, as ISO 7975 asks), released at t_start_s")
 
     @model_validator(mode="after")
     def _check(self):
@@ -437,6 +440,7 @@ class Scenario:
     path_offset: float = 0.0
     steering: str = "none"
     steering_params: tuple = ()     # ((key, value), ...) overrides of driver.yaml
+    hold_speed: bool = False        # the accelerator holds v0 until the brake demand
     abs_type: str = "threshold"     # threshold (controllers/abs.py) | slip (slip_abs.py)
     thermal: bool = False           # disc/pad temperatures and pad fade (actuator/thermal.py)
     thermal_params: str = "default"
@@ -524,7 +528,7 @@ def _to_scenario(f: ScenarioFile, src, folder: Path, default_name: str) -> Scena
         output_dt=f.sim.output_dt_s, plots=f.outputs.plots, write_trace=f.outputs.trace,
         front_share=drv.front_share, path_radius=f.road.path_radius_m,
         path_offset=f.road.path_offset_m, steering=drv.steering,
-        steering_params=tuple(sorted(drv.steering_params.items())),
+        steering_params=tuple(sorted(drv.steering_params.items())), hold_speed=drv.hold_speed,
         thermal=f.thermal.enabled,
         thermal_params=_ref(f.thermal.params, folder, src, "thermal.params"),
         faults=_faults(f), regen_enabled=f.regen.enabled, regen_layout=f.regen.layout)

@@ -326,6 +326,33 @@ def pack_params(vehicle_params: dict, tyre_params, grade_rad: float = 0.0) -> np
     return p
 
 
+def understeer_gradient(p: np.ndarray) -> float:
+    """The car's linear understeer gradient ``K`` (rad of mean front road-wheel angle per
+    m/s^2 of lateral acceleration) at its static loads: the steady-state steer on a path of
+    curvature ``kappa`` at speed ``v`` is ``(L + K v^2) kappa``.
+
+    Bicycle model (Gillespie, *Fundamentals of Vehicle Dynamics*, sec. 6, eq. 6-20 with the
+    axle loads written as ``m b / L`` and ``m a / L``): ``K = (m / L) (b / C_f - a / C_r)``,
+    ``a``, ``b`` the CoG's distances from the front and rear axles, ``C_f``, ``C_r`` the axle
+    cornering stiffnesses, here the slope at zero slip of the tyre kernel's own lateral force
+    (the ``.tir`` or Dugoff set in ``p``, at each wheel's static load).  The driver takes it
+    as his internal model of the car (MacAdam 1981; :mod:`controllers.driver`).
+    """
+    tp = p[P_TYRE:P_TYRE + N_TYRE]
+    g = p[P_G]
+    c = np.zeros(4)
+    eps = 1e-4
+    for i in range(4):
+        fz = p[P_F0S + i] + p[P_MU + i] * g
+        _fx, fy_p = tyre_forces(0.0, eps, fz, 1.0, tp, False)
+        _fx, fy_m = tyre_forces(0.0, -eps, fz, 1.0, tp, False)
+        c[i] = abs(fy_p - fy_m) / (2.0 * eps)
+    a = p[P_XW]            # CoG to the front axle
+    b = -p[P_XW + 2]       # CoG to the rear axle
+    L = a + b
+    return float(p[P_M] / L * (b / (c[0] + c[1]) - a / (c[2] + c[3])))
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def _cos_sin(a):
     """``(cos a, sin a)``; at ``a = 0`` (a straight stop: no yaw, no steer) exactly (1, 0)

@@ -101,6 +101,30 @@ def generator_torque_at_wheel(pt, omega_wheel):
 
 
 @njit(cache=True, error_model="numpy")
+def drive_torques(pt, force, r_w, omega, out):
+    """Tractive torques [N m] per wheel into ``out`` for a tractive force ``force`` [N]
+    at the contacts: shared equally by the driven wheels, each motor capped by its
+    envelope (:func:`generator_torque_at_wheel`, the same curve driving as braking) and an
+    axle motor's torque split equally by its open differential.  No motors: all 0."""
+    n_driven = 0
+    for i in range(4):
+        out[i] = 0.0
+        if pt[PT_N_MOTORS] > 0.0 and pt[PT_MOTOR_OF + i] >= 0.0:
+            n_driven += 1
+    if n_driven == 0:
+        return
+    for i in range(4):
+        m = pt[PT_MOTOR_OF + i]
+        if pt[PT_N_MOTORS] > 0.0 and m >= 0.0:
+            shared = 0
+            for j in range(4):
+                if pt[PT_MOTOR_OF + j] == m:
+                    shared += 1
+            lim = generator_torque_at_wheel(pt, omega[i]) / shared
+            out[i] = min(max(force * r_w / n_driven, -lim), lim)
+
+
+@njit(cache=True, error_model="numpy")
 def fade(pt, v):
     """Share of the regenerative torque kept at vehicle speed ``v`` [m/s]: 1 above the
     fade start, 0 below its end, linear between (friction takes the stop to standstill)."""

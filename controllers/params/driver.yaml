@@ -7,3 +7,5 @@ neuromuscular_lag_s: 0.1             # first-order arm/neuromuscular lag, ~0.1 s
 steering_rate_limit_deg_per_s: 500.0  # steering-wheel rate a driver reaches in a quick correction; evasive manoeuvres reach 500-1000 deg/s (an estimate at the low end of that band, not a measured value for this car)
 feedback_gain: 1.0                   # 1 = the single-preview gain that removes the previewed error on the kinematic car (MacAdam 1981); not tuned
 max_steering_wheel_angle_deg: 525.0  # steering lock: ~35 deg at the road wheels times the 15:1 ratio of bev_midsize
+speed_hold_time_constant_s: 0.5     # accelerator's speed hold (driver.hold_speed): F = m (e / tau + int e / (tau Ti)); tau 0.5 s with Ti 2 s is critically damped at 1 rad/s, a driver settling a speed in ~5 s; not tuned on a result
+speed_hold_integral_time_s: 2.0     # integral time of the speed hold (see the line above)

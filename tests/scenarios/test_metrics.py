@@ -63,3 +63,15 @@ def test_wheel_lock_interval_equals_the_sample_by_sample_definition(seed):
     assert wheel_lock_intervals(t, slip, v, 3.0) == _longest_lock_loop(t, slip, v, 3.0)
     slip[-5:] = 0.9                                          # locked to the last sample
     assert wheel_lock_intervals(t, slip, v, -1.0) == _longest_lock_loop(t, slip, v, -1.0)
+
+
+def test_path_length_is_x_on_a_straight_and_the_arc_on_a_circle():
+    from scenarios.metrics import path_length
+
+    x = np.linspace(0.0, 50.0, 501)
+    assert np.allclose(path_length(x, np.zeros_like(x)), x, rtol=0, atol=1e-12)
+    R, th = 100.0, np.linspace(0.0, 1.5, 3001)          # 150 m of a 100 m circle
+    s = path_length(R * np.sin(th), R * (1.0 - np.cos(th)))
+    # chords of 0.05 m fall short of the arc by (d theta)^2 / 24 relative
+    assert s[-1] == pytest.approx(R * th[-1], rel=1e-6)
+    assert R * np.sin(th[-1]) < 0.7 * s[-1]              # where x alone would be far off

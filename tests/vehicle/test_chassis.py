@@ -307,3 +307,26 @@ def test_lmuv_lowers_locked_wheel_friction_more_at_high_speed_in_the_open_loop(b
                      for j in range(4))
         # forces are recorded at the start of the step that ends at sample i
         assert res.Fx[i].sum() == pytest.approx(expect, rel=5e-3)
+
+
+def test_understeer_gradient_is_the_bicycle_models_from_the_tir_cornering_stiffness(bev, params):
+    # K = (m / L) (b / C_f - a / C_r), the axle stiffnesses from MF 5.2's
+    # Ky = PKY1 Fz0 sin(2 atan(Fz / (PKY2 Fz0))) LKY at the static wheel loads, by hand
+    from vehicle import tyre as ty
+
+    tp = params[ch.P_TYRE:ch.P_TYRE + ty.N_TYRE]
+    m, g, L = bev["mass_kg"], bev["gravity_m_s2"], bev["wheelbase_m"]
+    f = bev["front_axle_load_fraction"]
+    a, b = (1.0 - f) * L, f * L
+    fz0 = tp[ty.T_FNOMIN] * tp[ty.T_LFZO]
+
+    def ky(fz):
+        return abs(tp[ty.T_PKY1] * fz0 * np.sin(2.0 * np.arctan(fz / (tp[ty.T_PKY2] * fz0)))
+                   * tp[ty.T_LKY])
+
+    fz_f = params[ch.P_F0S] + params[ch.P_MU] * g
+    fz_r = params[ch.P_F0S + 2] + params[ch.P_MU + 2] * g
+    k_hand = m / L * (b / (2 * ky(fz_f)) - a / (2 * ky(fz_r)))
+    # the kernel's slope at zero slip differs from Ky by the file's small horizontal shift
+    assert ch.understeer_gradient(params) == pytest.approx(k_hand, rel=0.01)
+    assert abs(k_hand) > 1e-5            # not a neutral-steer 0 that any code would match
