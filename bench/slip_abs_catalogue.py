@@ -8,8 +8,10 @@ reported from the driver's demand (R13) and against the ideal distance.
     .venv/bin/python bench/slip_abs_catalogue.py [--abs slip|threshold|both] [--quick]
                                                  [--jobs N] [--json FILE]
 
-The base scenario is ``scenarios/emergency_130.yaml`` (relaxation_scale 0.3, LMUV 0.15,
-150 bar demand, rear share 0.45); each case changes speed, road friction, tyre file or
+The base scenario is ``scenarios/emergency_130.yaml`` (relaxation_scale 0.3, 150 bar
+demand, rear share 0.45) on the ABS test catalogue's road (``scenarios/catalogue/``): the
+tyre's own friction (mu_scale 1.0, where the paper's stop calibrates 0.90) and LMUV 0.15
+(the paper's stop calibrates 0.03); each case changes speed, road friction, tyre file or
 relaxation scale.  It is the tuning catalogue of ``controllers/params/slip_abs.yaml``.
 """
 
@@ -82,7 +84,7 @@ def scenario(name, kmh, mu, tyre, relax, abs_type):
 
     base = load_scenario(default_scenario_path())
     return dataclasses.replace(
-        base, name=f"{name}_{abs_type}", v0=kmh / 3.6, tyre_file=tyre,
+        base, name=f"{name}_{abs_type}", v0=kmh / 3.6, tyre_file=tyre, mu_scale=1.0, lmuv=0.15,
         vehicle=_vehicle_for(tyre),
         relaxation_scale=relax, segments=(RoadSegment(0.0, mu, mu),), abs_type=abs_type,
         t_end=max(10.0, 1.6 * (kmh / 3.6) / (9.81 * mu) + 2.0))
