@@ -23,7 +23,10 @@ phase  pressure reference          leaves when
 3      hold                        ``a_w > +A`` -> 4; after ``hold_time``:
                                    ``a_w > +a`` -> 5, ``lambda > lambda1`` -> 2
                                    (low friction: reduce again), else -> 6
-4      build (``build_rate``)      ``a_w <= +A`` -> 5
+4      build (``build_rate``,      ``a_w <= +A`` -> 5
+       at most the first
+       application's lead ahead
+       of the measured pressure)
 5      hold                        ``a_w <= +a`` -> 6
 6      stepped re-apply            ``a_w < -a`` -> 2 at once, without waiting for
        (``reapply_step`` every     lambda1 (Bosch phase 8; a new cycle counted);
@@ -57,9 +60,10 @@ Friction-adaptive modulation (retuned on the whole ABS catalogue, issue 11)
 With the keys of the "friction-adaptive" block of ``abs.yaml`` (all switched off in the
 quarter-car rig of the tests, which checks the fixed-rate cycle above):
 
-- the first application runs at most ``first_apply_lead`` ahead of the corner's measured
-  pressure (the DEHB's own sensor, ``p_meas``), so the gap closure cannot let the
-  reference run away and overshoot a snow wheel's lock pressure at contact;
+- the first application, and the +A build, run at most ``first_apply_lead`` ahead of the
+  corner's measured pressure (the DEHB's own sensor, ``p_meas``), so a gap closure (at the
+  start, or after a release that took the pads off) cannot let the reference run away and
+  overshoot the lock pressure at contact;
 - pressure memory: each lock stores the measured pressure ``p_lock``; reduce and re-apply
   rates are multiples of it per second (friction-scaled), the re-apply starts with a
   jump to ``reapply_jump_fraction`` of it and its rate doubles every
@@ -636,7 +640,13 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
                 rate *= ap[AP_DEEP_FACTOR]
             p -= rate * dt_ecu
         elif ph == PH_BUILD:
+            # ... never further ahead of the measured pressure than the first application's
+            # lead: while the pads close the gap again after a release the wheel spins up
+            # (+A) at no pressure, and the reference must not run blindly to what the
+            # corner then meets at contact
             p += ap[AP_BUILD_RATE] * dt_ecu
+            p = min(p, max(row[S_P_REF], row[S_P_MEAS] * (1.0 + ap[AP_FIRST_LEAD_REL])
+                           + ap[AP_FIRST_LEAD]))
         elif ph == PH_REAPPLY:
             if ap[AP_REAPPLY_REL] > 0.0 and row[S_P_LOCK] > 0.0:
                 # a ramp scaled by the friction this wheel has shown, faster the longer the

@@ -13,7 +13,13 @@ Every cycle, for each corner:
    ``v_peak``): the 3800 kg reflected inertia of the optimised design can not be
    stopped at contact under the current limit if the position loop sees the whole gap
    as an error at once.  ``x_ref = x_r + C_x dp``, and the voltage gets the generator's
-   speed and acceleration feedforward (eq. 4a-b along the profile).
+   speed and acceleration feedforward (eq. 4a-b along the profile).  A *dump*
+   (``p_ref <= 0``, the ECU's outright release) with the pads still on the disc lets the
+   generator accelerate away from the disc at its share of the motor plus the fluid's
+   push on the MC piston, ``eta_rev A_mc p / m*_A`` (``G_A_P`` times the measured
+   pressure: 0.6 m/s^2 at 80 bar on the optimised corner, against the generator's 0.92);
+   its braking curve keeps ``a_max``, which the motor alone can give.  80 -> 15 bar takes
+   43 ms instead of 53 ms.
 2. **Pressure loop (outer).**  Acts only with the pads on the disc (measured pressure
    above ``p_on``) and ``p_ref > 0``, on the error to the pressure the reference
    trajectory asks for now, ``p_traj = (x_r - x_gap) / C_x`` (= ``p_ref`` once the
@@ -64,6 +70,7 @@ G_A_GEN     reference generator: acceleration limit [m/s^2]
 G_V_GEN     reference generator: speed limit [m/s]
 G_W_GEN     reference generator: bandwidth of its linear zone near the target [rad/s]
 G_MA_FF     acceleration feedforward R_m tau m*_A / (eta k_t) [V s^2/m]
+G_A_P       a dump's extra acceleration per pascal, eta_rev A_mc / m*_A [m/s^2/Pa]
 ==========  ===========================================================================
 
 Controller state ``cs[k, :]`` (``N_CC`` columns): ``CS_IP``, ``CS_DP`` (pressure
@@ -83,6 +90,7 @@ from numba import njit
 from actuator.corner import (
     CP_A_MC,
     CP_ETA_DIR,
+    CP_ETA_REV,
     CP_K_T,
     CP_M_A,
     CP_R_M,
@@ -106,8 +114,8 @@ from dehb_io import InputError, check_keys, read_yaml, require_mapping, require_
 
 (G_KP_P, G_KI_P, G_KD_P, G_TF_P, G_TT_P, G_DP_MAX, G_P_ON, G_KP_X, G_KI_X, G_KD_X, G_TF_X,
  G_TT_X, G_X_GAP, G_C_X, G_VFF_A, G_VFF_B, G_V_MAX, G_R_M, G_KE, G_I_LIM, G_A_GEN, G_V_GEN,
- G_W_GEN, G_MA_FF) = range(24)
-N_G = 24
+ G_W_GEN, G_MA_FF, G_A_P) = range(25)
+N_G = 25
 CS_IP, CS_DP, CS_PPREV, CS_IX, CS_DX, CS_XPREV, CS_INIT, CS_XR, CS_VR = range(9)
 N_CC = 9
 
@@ -131,14 +139,16 @@ def _pid(e, y, y_prev, integ, deriv, kp, ki, kd, tf, tt, lo, hi, dt, active, int
 
 
 @njit(cache=True, error_model="numpy")
-def _reference_step(s, x_t, a_max, v_max, w, dt):
+def _reference_step(s, x_t, a_max, v_max, w, dt, a_out=-1.0):
     """Second-order reference generator: ``x_r`` to ``x_t`` under ``|a| <= a_max``,
     ``|v| <= v_max`` (braking curve ``v = sqrt(2 a e)``, linear ``v = w e`` near the
-    target); returns the acceleration used."""
+    target); returns the acceleration used.  ``a_out`` (when > 0): a dump's acceleration
+    toward a lower target (the braking curve keeps ``a_max``)."""
     e = x_t - s[CS_XR]
+    a_lo = a_out if e < 0.0 and a_out > 0.0 else a_max
     v_des = min(v_max, np.sqrt(2.0 * a_max * abs(e)), w * abs(e))
     v_des = v_des if e >= 0.0 else -v_des
-    a = min(max((v_des - s[CS_VR]) / dt, -a_max), a_max)
+    a = min(max((v_des - s[CS_VR]) / dt, -a_lo), a_max)
     s[CS_VR] += a * dt
     s[CS_XR] += s[CS_VR] * dt
     return a
@@ -171,7 +181,15 @@ def controller_step(cs, p_ref, meas_p, meas_x, meas_v, gains, dt, V_out):
         pr = max(p_ref[k], 0.0)
         apply = pr > 0.0
         x_t = g[G_X_GAP] + g[G_C_X] * pr if apply else 0.0
-        a_r = _reference_step(s, x_t, g[G_A_GEN], g[G_V_GEN], g[G_W_GEN], dt)
+        if pr <= 0.0 and s[CS_XR] > g[G_X_GAP]:
+            # a dump (the ECU's outright release) with the pads on the disc: the fluid
+            # pushes the MC piston back too, so the generator may accelerate away from the
+            # disc at its share of the motor plus that push, eta_rev A_mc p / m*_A; the
+            # braking curve is unchanged
+            a_r = _reference_step(s, x_t, g[G_A_GEN], g[G_V_GEN], g[G_W_GEN], dt,
+                                  g[G_A_GEN] + g[G_A_P] * max(meas_p[k], 0.0))
+        else:
+            a_r = _reference_step(s, x_t, g[G_A_GEN], g[G_V_GEN], g[G_W_GEN], dt)
         # the pressure the reference trajectory asks for now: the outer loop corrects the
         # deviation from it, not from the final p_ref (which would wind up during the ramp)
         p_traj = max((s[CS_XR] - g[G_X_GAP]) / g[G_C_X], 0.0)
@@ -329,6 +347,9 @@ def pack_gains(design: Design, params: CornerParams, gains: PIDGains) -> np.ndar
     g[G_V_GEN] = float(prof.v_peak)
     g[G_W_GEN] = gains.generator_bandwidth
     g[G_MA_FF] = cp[CP_R_M] * cp[CP_TAU] * cp[CP_M_A] / (cp[CP_ETA_DIR] * cp[CP_K_T])
+    # the fluid's push on the MC piston, through the drive train backwards (eta_rev), per
+    # pascal, on the phase-A reflected mass: a dump's extra acceleration (controller_step)
+    g[G_A_P] = cp[CP_ETA_REV] * cp[CP_A_MC] / cp[CP_M_A]
     return g
 
 

@@ -161,7 +161,9 @@ SP_GMA_OFFSET = 31       # Pa, yaw-moment build-up delay: high-side lead over th
 SP_GMA_RATE = 32         # Pa/s, ... growing at this rate (0: no GMA)
 SP_GMA_RATIO = 33        # reference ratio below which the front axle counts as split
 SP_SELECT_LOW = 34       # 1: each rear reference is capped by its partner's (select-low)
-N_SLIP_PARAMS = 35
+SP_OUTRIGHT_P = 35       # Pa: a release above this measured pressure is outright (reference 0)
+SP_OUTRIGHT_V = 36       # m/s: ... and only above this estimated speed
+N_SLIP_PARAMS = 37
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -192,6 +194,8 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "yaw_moment_delay_rate_bar_per_s": (SP_GMA_RATE, 1e5, 0.0, 5000.0),
     "split_ratio": (SP_GMA_RATIO, 1.0, 0.0, 1.0),
     "rear_select_low": (SP_SELECT_LOW, 1.0, 0.0, 1.0),
+    "release_outright_above_bar": (SP_OUTRIGHT_P, 1e5, 0.0, 200.0),
+    "release_outright_above_kmh": (SP_OUTRIGHT_V, 1.0 / 3.6, 0.0, 100.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -301,7 +305,11 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu):
     t_b = row[S_FORCE] * r + iw * ((1.0 - lam) * decel + v * u) / r
     p_raw = t_b / kb
     if lam > sp[SP_RELEASE] * row[S_LAM_CMD]:
-        # far past the target the wheel is locking: dump to the floor
+        # far past the target the wheel is locking: dump to the floor, outright (a
+        # reference of 0, which the corner dumps at its fastest: controllers/pid.py) while
+        # the corner holds a high pressure and the car is fast (slip_abs.yaml)
+        if v > sp[SP_OUTRIGHT_V] and row[S_P_F] > sp[SP_OUTRIGHT_P]:
+            return 0.0
         p_raw = sp[SP_P_MIN]
     p = min(max(p_raw, sp[SP_P_MIN]), p_drv)
     if (p_raw < p_drv or err < 0.0) and (p_raw > sp[SP_P_MIN] or err > 0.0):

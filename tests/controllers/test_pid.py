@@ -100,3 +100,43 @@ def test_gains_file_with_unknown_key_is_an_input_error(tmp_path):
         load_pid_gains("optimised", f)
     with pytest.raises(InputError, match="no gains"):
         load_pid_gains("solution-b", f)
+
+
+def test_reference_generator_dumps_faster_away_from_the_disc_and_brakes_as_before():
+    from controllers.pid import CS_XR, _reference_step
+
+    def run(a_out, x0, x_t, n=400, dt=1e-3):
+        s = np.zeros(N_CC)
+        s[CS_XR] = x0
+        acc = [_reference_step(s, x_t, 1.0, 0.1, 30.0, dt, a_out) for _ in range(n)]
+        return s, np.array(acc)
+
+    # toward a lower target: the dump's acceleration (2 m/s^2) instead of a_max (1 m/s^2)
+    _s, acc = run(2.0, 0.008, 0.0)
+    assert acc.min() == pytest.approx(-2.0) and acc.max() <= 1.0 + 1e-12
+    _s, acc = run(-1.0, 0.008, 0.0)           # the defaults: symmetric
+    assert acc.min() == pytest.approx(-1.0)
+    # toward a higher target the dump limits do nothing (the same steps, until the linear
+    # zone's discrete approach steps past the target, where the target lies below)
+    s1, a1 = run(2.0, 0.0, 0.008, n=150)
+    s2, a2 = run(-1.0, 0.0, 0.008, n=150)
+    assert s2[CS_XR] < 0.008
+    assert np.array_equal(a1, a2) and s1[CS_XR] == s2[CS_XR]
+
+
+def test_a_dump_from_80_bar_reaches_15_bar_within_46_ms_inside_the_drive_limits():
+    # the fluid's push on the MC piston (eta_rev A_mc p / m*_A, 0.6 m/s^2 at 80 bar on the
+    # optimised corner's 3800 kg) adds to the generator's 0.92 m/s^2; with a_max alone the
+    # same dump took 52.6 ms
+    from actuator.corner import simulate_corner
+    from controllers.pid import CascadePID
+
+    d, g = get_design("optimised"), load_pid_gains("optimised")
+    r = simulate_corner(d, PARAMS, CascadePID(d, PARAMS, g, lambda t: 80e5 if t < 0.8 else 0.0),
+                        1.1, 1e-4)
+    k0 = np.flatnonzero(r.t >= 0.8)[0]
+    assert r.p[k0] == pytest.approx(80e5, rel=0.01)
+    t15 = r.t[k0 + np.flatnonzero(r.p[k0:] <= 15e5)[0]] - r.t[k0]
+    assert t15 < 0.046
+    I_lim = g.current_limit_over_I_max * float(size(d, PARAMS)["I_max_A"])
+    assert np.abs(r.I).max() <= 1.05 * I_lim and np.abs(r.V).max() <= 12.0 + 1e-12

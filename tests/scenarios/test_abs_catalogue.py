@@ -112,3 +112,32 @@ def test_slip_abs_on_split_adhesion_keeps_the_drivers_correction_within_r13h(tmp
                                pv[ch.P_YW:ch.P_YW + 4], 0.5 * r["width"]) >= 0.0
     assert cat.longest_lock(tr) <= cat.LOCK_BRIEF_S
     assert cat._z45_15(r) >= cat.z_mals_limit(0.952, 0.236)
+
+
+@pytest.mark.parametrize("abs_type", ["threshold", "slip"])
+@pytest.mark.parametrize("test, boundaries", [("high_to_low_40", (10.0, 11.0, 13.0)),
+                                              ("high_to_low_120", (41.0, 43.0, 47.0))])
+def test_high_to_low_locks_briefly_wherever_the_cycle_meets_the_boundary(abs_type, test,
+                                                                        boundaries):
+    # Annex 6 5.3.2 with either ECU, the boundary moved so that the passage meets the ABS
+    # cycle at other phases (the catalogue's own files put it at 12 m and 45 m). Before the
+    # corner's dump used the fluid's push and the build phase its lead cap, these locked
+    # 0.14-0.27 s (threshold at 11 m: 0.19 s, a second lock after a blind re-apply)
+    import yaml
+
+    from scenarios import scenario_from_dict, simulate
+
+    src = cat.CATALOGUE_DIR / f"{test}.yaml"
+    for xb in boundaries:
+        d = yaml.safe_load(src.read_text())
+        d["abs"]["type"] = abs_type
+        d["road"]["segments"][1]["x_from_m"] = xb
+        tr = simulate(scenario_from_dict(d, source=src)).trace
+        assert cat.longest_lock(tr) <= cat.LOCK_BRIEF_S, (xb, cat.longest_lock(tr))
+
+
+def test_slip_abs_first_application_on_ice_does_not_lock_longer_than_brief(tmp_path):
+    # the first lock on ice at 30 km/h held 0.27 s with the release to p_min alone
+    res = cat.run_one(cat.Run("stop_ice_30", "stop_ice_30.yaml", {"abs": {"type": "slip"}}),
+                      str(tmp_path))
+    assert cat.longest_lock(res["trace"]) <= cat.LOCK_BRIEF_S
