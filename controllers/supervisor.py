@@ -18,7 +18,7 @@ stall: motor force vs load  a still MC carries ``F_m`` in the static band    act
                             ``[load eta_rev, load / eta_dir]``, ``load =
                             A_mc p + k_mc x``, widened by what its
                             reflected mass takes while still, ``2 m_b
-                            v_stall / T``
+                            v_stall / T``, one way for all of ``T``
 pressure vs MC position     ``p = (x - x_gap) / C_x`` (the P-V curve the     hydraulic_leak,
                             PID's feed-forward uses)                         pressure
                                                                              sensor faults
@@ -276,11 +276,18 @@ def check_corners(ss, sp, cp, gains, t, V_cmd, I_meas, mp, mx, mv):
         push = f_m * cp[k, co.CP_ETA_DIR] > load + margin
         pull = (f_m / cp[k, co.CP_ETA_REV] < load - margin
                 and mx[k] > 0.1 * gains[k, pid.G_X_GAP])
-        if still and (push or pull):
-            ss[k, SS_N_STALL] += 1.0
+        # ... pushed the same way all that time: the count is signed (+ push, - pull) and
+        # starts again when the force turns round. A healthy heavy MC ringing about v = 0
+        # under its position loop swings its force both ways (+-2.8 kN against a 1.2 kN
+        # margin at 50 Hz on a 7-tonne reflected mass) and never carries one side for T
+        n = ss[k, SS_N_STALL]
+        if still and push:
+            ss[k, SS_N_STALL] = n + 1.0 if n > 0.0 else 1.0
+        elif still and pull:
+            ss[k, SS_N_STALL] = n - 1.0 if n < 0.0 else -1.0
         else:
             ss[k, SS_N_STALL] = 0.0
-        if ss[k, SS_N_STALL] >= sp[SP_N_STALL]:
+        if abs(ss[k, SS_N_STALL]) >= sp[SP_N_STALL]:
             _detect(ss, k, K_STUCK, t)
 
 

@@ -18,11 +18,11 @@ HERE = Path(__file__).parent
 FAULT_BASE = str(SCENARIO_DIR / "faults" / "full_stop_100.yaml")   # the fault catalogue's
 
 
-def _stop(base: str, faults=()):
+def _stop(base: str, faults=(), design="heavy_rotor"):
     return simulate(scenario_from_dict({
         "base": base, "faults": list(faults), "outputs": {"plots": False},
-        "actuator": {"design": str(HERE / "heavy_rotor.yaml"),
-                     "gains": str(HERE / "heavy_rotor.gains.yaml")}})).summary(
+        "actuator": {"design": str(HERE / f"{design}.yaml"),
+                     "gains": str(HERE / f"{design}.gains.yaml")}})).summary(
         utilisation=False)
 
 
@@ -39,3 +39,19 @@ def test_heavy_rotor_stuck_actuator_is_still_named_within_50_ms(corner):
     (f,) = s["faults"]
     assert f["detected_kind"] == "actuator_stuck"
     assert f["detected_after_s"] <= 0.050          # issue 13's detection bound
+
+
+def test_an_mc_ringing_about_standstill_is_not_named_stuck():
+    # ringing_rotor.yaml: after an ABS dump on packed snow its position loop swings the
+    # motor force +-2.8 kN, beyond the stall margin both ways, while the MC stays "still";
+    # counted together, the push and the pull cycles named both front corners stuck
+    s = _stop("low_mu_80", design="ringing_rotor")
+    assert s["faults"] == [] and s["stopped"]
+
+
+@pytest.mark.parametrize("corner", ["FL", "RR"])
+def test_ringing_rotor_stuck_actuator_is_still_named_within_50_ms(corner):
+    s = _stop(FAULT_BASE, [{"corner": corner, "kind": "actuator_stuck", "t_s": 0.1}],
+              design="ringing_rotor")
+    (f,) = s["faults"]
+    assert f["detected_kind"] == "actuator_stuck" and f["detected_after_s"] <= 0.050
