@@ -65,7 +65,7 @@ N_COL = N_VCOL + 4 * N_CCOL
  K_PHASE, K_SLIP_TGT) = range(N_CCOL)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _closed_loop(xv, pv, road, xc, cp, cs, gains, abst, ap, abs_on, abs_slip, t_start, p_dem,
                  ramp, dt, subs, ctrl_every, ecu_every, out_every, n_steps, v_rest,
                  rest_hold, rec, energy, dp, ds, cpf, fp, fs, sp, ss, th_on, ths, thp, fade,
@@ -97,7 +97,7 @@ def _closed_loop(xv, pv, road, xc, cp, cs, gains, abst, ap, abs_on, abs_slip, t_
 _N_VEC4 = 17
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _loop(xv, pv, road, xc, cp, cs, gains, abst, ap, abs_on, abs_slip, t_start, p_dem, ramp,
           dt, subs, ctrl_every, ecu_every, out_every, n_steps, v_rest, rest_hold, rec,
           energy, dp, ds, cpf, fp, fs, sp, ss, th_on, ths, thp, fade, bp, bs, pt, e_regen,
