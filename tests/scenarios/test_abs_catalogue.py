@@ -141,3 +141,23 @@ def test_slip_abs_first_application_on_ice_does_not_lock_longer_than_brief(tmp_p
     res = cat.run_one(cat.Run("stop_ice_30", "stop_ice_30.yaml", {"abs": {"type": "slip"}}),
                       str(tmp_path))
     assert cat.longest_lock(res["trace"]) <= cat.LOCK_BRIEF_S
+
+
+@pytest.mark.parametrize("abs_type", ["threshold", "slip"])
+def test_iso7975_stop_from_a_steady_turn_keeps_the_car_within_half_a_metre_of_its_lane(
+        tmp_path, abs_type):
+    # the catalogue's ISO 7975 criterion: from a settled R 100 m / 80 km/h turn (the
+    # accelerator held the speed, the driver's feed-forward the understeering car's angle)
+    # a full ABS stop stays within 0.5 m of the lane. Braking at 2 s, inside the driver's
+    # transient from the circle's tangent, it was 0.70 m
+    import numpy as np
+
+    r = cat.run_one(cat.Run("turn_iso7975", "turn_iso7975.yaml", {"abs": {"type": abs_type}}),
+                    str(tmp_path))
+    tr = r["trace"]
+    t0 = r["t0"]
+    assert abs(np.interp(t0, tr["t_s"], tr["vx_mps"]) * 3.6 - 80.0) < 0.1   # speed held
+    assert np.abs(tr["path_error_m"][tr["t_s"] >= t0]).max() <= 0.5
+    assert cat.longest_lock(tr) <= cat.LOCK_BRIEF_S
+    # the stopping distance runs along the arc (earth x alone would make it shorter)
+    assert 25.0 < r["summary"]["stopping_distance_m"] < 40.0
