@@ -428,6 +428,13 @@ def _enter(row, phase):
 
 
 @njit(cache=True)
+def _lead_cap(row, ap):
+    """Highest reference a rise may ask now: the measured pressure plus ``first_apply_lead``
+    and ``first_apply_lead_rel`` of it (the first application and the +A build)."""
+    return row[S_P_MEAS] * (1.0 + ap[AP_FIRST_LEAD_REL]) + ap[AP_FIRST_LEAD]
+
+
+@njit(cache=True)
 def _lock_detected(row, p, ap):
     """A wheel starts to lock: remember the measured pressure (the friction this wheel
     has shown) and return the pressure to hold: the measured one, or without the
@@ -557,7 +564,7 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
                 # touch: a pressure sensor that does not respond must not hold the corner at
                 # the lead (the supervisor tells a stuck sensor by a pressure it does not see)
                 row[S_T_APPLY] = row[S_T_APPLY] + dt_ecu if p_drv > 0.0 else 0.0
-                cap = max(row[S_P_MEAS] * (1.0 + ap[AP_FIRST_LEAD_REL]) + ap[AP_FIRST_LEAD],
+                cap = max(_lead_cap(row, ap),
                           ap[AP_FIRST_RATE] * (row[S_T_APPLY] - ap[AP_FIRST_CONTACT]))
                 p = min(p_drv, p + ap[AP_FIRST_RATE] * dt_ecu, cap)
             else:
@@ -645,8 +652,7 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
             # (+A) at no pressure, and the reference must not run blindly to what the
             # corner then meets at contact
             p += ap[AP_BUILD_RATE] * dt_ecu
-            p = min(p, max(row[S_P_REF], row[S_P_MEAS] * (1.0 + ap[AP_FIRST_LEAD_REL])
-                           + ap[AP_FIRST_LEAD]))
+            p = min(p, max(row[S_P_REF], _lead_cap(row, ap)))
         elif ph == PH_REAPPLY:
             if ap[AP_REAPPLY_REL] > 0.0 and row[S_P_LOCK] > 0.0:
                 # a ramp scaled by the friction this wheel has shown, faster the longer the

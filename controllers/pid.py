@@ -181,15 +181,12 @@ def controller_step(cs, p_ref, meas_p, meas_x, meas_v, gains, dt, V_out):
         pr = max(p_ref[k], 0.0)
         apply = pr > 0.0
         x_t = g[G_X_GAP] + g[G_C_X] * pr if apply else 0.0
-        if pr <= 0.0 and s[CS_XR] > g[G_X_GAP]:
-            # a dump (the ECU's outright release) with the pads on the disc: the fluid
-            # pushes the MC piston back too, so the generator may accelerate away from the
-            # disc at its share of the motor plus that push, eta_rev A_mc p / m*_A; the
-            # braking curve is unchanged
-            a_r = _reference_step(s, x_t, g[G_A_GEN], g[G_V_GEN], g[G_W_GEN], dt,
-                                  g[G_A_GEN] + g[G_A_P] * max(meas_p[k], 0.0))
-        else:
-            a_r = _reference_step(s, x_t, g[G_A_GEN], g[G_V_GEN], g[G_W_GEN], dt)
+        # a dump (the ECU's outright release) with the pads on the disc: the fluid pushes
+        # the MC piston back too, so the generator may accelerate away from the disc at its
+        # share of the motor plus that push, eta_rev A_mc p / m*_A (braking curve unchanged)
+        a_out = (g[G_A_GEN] + g[G_A_P] * max(meas_p[k], 0.0)
+                 if not apply and s[CS_XR] > g[G_X_GAP] else -1.0)
+        a_r = _reference_step(s, x_t, g[G_A_GEN], g[G_V_GEN], g[G_W_GEN], dt, a_out)
         # the pressure the reference trajectory asks for now: the outer loop corrects the
         # deviation from it, not from the final p_ref (which would wind up during the ramp)
         p_traj = max((s[CS_XR] - g[G_X_GAP]) / g[G_C_X], 0.0)

@@ -115,7 +115,7 @@ def drive_torques(pt, force, r_w, omega, out):
         return
     for i in range(4):
         m = pt[PT_MOTOR_OF + i]
-        if pt[PT_N_MOTORS] > 0.0 and m >= 0.0:
+        if m >= 0.0:
             shared = 0
             for j in range(4):
                 if pt[PT_MOTOR_OF + j] == m:

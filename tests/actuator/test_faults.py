@@ -80,13 +80,20 @@ def test_motor_short_brakes_the_rotor_with_the_short_circuit_current(corner):
     assert xc[0, co.P] > opened[0, co.P] + 1e5                 # than with no current at all
 
 
-def test_actuator_stuck_freezes_the_master_cylinder_under_full_voltage(corner):
-    _, cp = corner
+def _seized_under_full_voltage(cp):
+    """An ``actuator_stuck`` corner driven at 12 V from 80 bar: its MC does not move and
+    the trapped fluid keeps the pressure; returns the record for the current checks."""
     xc = _pressurised(cp)
     x0, p0 = xc[0, co.X_MC], xc[0, co.P]
     xc, _, rec = _run(cp, "actuator_stuck", 12.0, 2000, xc=xc)
     assert abs(xc[0, co.X_MC] - x0) < 1e-9
-    assert xc[0, co.P] == pytest.approx(p0, rel=1e-3)          # the trapped fluid keeps it
+    assert xc[0, co.P] == pytest.approx(p0, rel=1e-3)
+    return rec
+
+
+def test_actuator_stuck_freezes_the_master_cylinder_under_full_voltage(corner):
+    _, cp = corner
+    rec = _seized_under_full_voltage(cp)
     # the motor is stalled: the current goes to V / R (no back-EMF)
     assert rec[-1][0][co.I] == pytest.approx(12.0 / cp[0, co.CP_R_M], rel=1e-3)
 
@@ -143,11 +150,7 @@ def test_a_bldc_corner_with_its_motor_open_carries_no_phase_current(bldc_corner)
 
 def test_a_seized_bldc_corner_keeps_its_master_cylinder_and_its_pressure(bldc_corner):
     _, cp = bldc_corner
-    xc = _pressurised(cp)
-    x0, p0 = xc[0, co.X_MC], xc[0, co.P]
-    xc, _, rec = _run(cp, "actuator_stuck", 12.0, 2000, xc=xc)
-    assert abs(xc[0, co.X_MC] - x0) < 1e-9
-    assert xc[0, co.P] == pytest.approx(p0, rel=1e-3)
+    rec = _seized_under_full_voltage(cp)
     assert rec[-1][0][co.I] > 1.0                      # its drive still pushes the stalled rotor
 
 
