@@ -14,7 +14,10 @@ Per ECU cycle and wheel
 1. **Vehicle speed** ``v_ref``: the accelerometer integrated from the free-rolling start
    (its reading ``ax`` is negative when braking), falling ``ref_ramp_margin`` faster than
    measured so that a sensor offset cannot hold it above the car, and never below the
-   fastest wheel (no braked wheel turns faster than the car rolls).
+   fastest wheel (no braked wheel turns faster than the car rolls).  A wheel held at the
+   lowest reference for ``free_rolling_time_ms`` while it moves with the car rolls free,
+   and the estimate comes down to it (an estimate lifted above the car by a recovering
+   wheel's overshoot would otherwise only fall with the accelerometer).
 2. **Tyre force from the wheel-spin equation** ``I_w domega/dt = F_x R - T_b`` with
    ``T_b = k_b p`` (the corner's pressure sensor and the brake gain the ECU is coded with):
    ``F = (k_b p + I_w domega/dt) / R`` (braking force, positive), both signals through the
@@ -35,6 +38,16 @@ Per ECU cycle and wheel
    the wheel load nor the road friction, and on every Magic-Formula curve tried (two tyre
    files, mu 0.1-1.0, 3-7 kN) ``e = 0.1`` sits at 98.5-99 % of the peak force, while the
    peak slip itself moves from 0.015 (ice) to 0.18 (dry).
+3b. **Friction bounds** on the centre (:func:`_friction_bounds`): the peak slip moves with
+   the road's friction, the peak slip per unit of friction used much less (the brush
+   model's full-sliding slip ``3 mu F_z / C_kappa``; Pacejka, *Tyre and Vehicle Dynamics*,
+   3rd ed., sec. 3.2).  With that ratio of the fitted tyre coded
+   (:func:`vehicle.ideal_stop.tyre_peak_slip_per_friction`) and the car's deceleration
+   ``a``, a wheel that runs past twice its target caps the centre at
+   ``friction_cap_factor`` times ``ratio a / g``, and on a uniform road the centre is at
+   least ``friction_floor_factor`` times it: the search alone needs many dither periods
+   to travel from its start to the peak of ice or of dry asphalt, which a short stop does
+   not have.
 4. **Slip regulation** by inverting the wheel-spin equation (feedback linearisation): with
    ``lambda = 1 - v_w / v_ref`` the wheel obeys
    ``v dlambda/dt = R (T_b - F R) / I_w - (1 - lambda) a`` (``a`` the car's deceleration),
@@ -53,6 +66,12 @@ Per ECU cycle and wheel
    ringing) first reaches ``climb_until_fraction`` of the target the reference then climbs
    as ``d ln p / dt = k ln(lambda_lo / lambda)`` (scale-free on the linear part of the
    curve: :func:`_climb`), and the step-4 regulator takes over wherever it asks for more.
+   A wheel whose slow slip stays below ``reclimb_below_fraction`` of the centre for
+   ``reclimb_after_ms`` climbs again (a road that gained grip, where the inversion would
+   climb the linear part as slowly as at the first application).
+   A slip beyond ``release_factor`` times the target, or above
+   ``release_slip_max_above_kmh`` beyond ``release_slip_max`` whatever the target, releases
+   the wheel.
    Below ``switch_off_speed`` the driver demand passes (slip is
    ill-defined near standstill).
 
@@ -93,6 +112,11 @@ constant        unit    meaning (wheel rows)
 ``S_REACHED``   --      1 once the slip has first reached the climb's end (step 5)
 ``S_LAM_SLOW``  --      slip through ``climb_end_filter_ms``: what ends the climb
 ``S_P_OWN``     Pa      the wheel's own reference, before the rear select-low cap
+``S_FREE_T``    s       time at the lowest reference moving with the car (step 1)
+``S_LAM_PAST``  --      lowest centre found past the peak: the floor stays below it
+``S_CAP_T``     s       time since the friction cap was set off (-1: none pending)
+``S_CAP_A``     m/s^2   largest car deceleration since then
+``S_LOW_T``     s       time the slow slip has been below ``reclimb_below_fraction``
 ==============  ======  =========================================================
 
 Estimator row: ``E_V_REF`` (m/s), ``E_AX_F`` (filtered accelerometer, m/s^2),
@@ -115,7 +139,8 @@ Parameters
 ----------
 :func:`load_slip_abs_params` reads ``controllers/params/slip_abs.yaml`` into a float64
 array (``SP_*``); :func:`code_vehicle` writes the car's data the ECU is coded with
-(wheel radius and spin inertia, brake gain per corner) into it.
+(wheel radius and spin inertia, brake gain per corner, the fitted tyre's peak slip per
+unit of friction used) into it.
 
 Example
 -------
@@ -187,7 +212,18 @@ SP_CLIMB_UNTIL = 37      # the climb ends when the slip first reaches this fract
 SP_TURN_AY = 38          # m/s^2, lateral acceleration above which a low inner wheel is a turn
 SP_CLIMB_END_TAU = 39    # s, low-pass of the slip that ends the first climb (0: the regulator's)
 SP_STIFF_E = 40          # elasticity read when the slip did not follow the dither (force rose)
-N_SLIP_PARAMS = 41
+SP_CAP_FACTOR = 41       # friction cap: centre <= this x coded peak slip per friction x a / g
+SP_CAP_TRIGGER = 42      # ... set off by a slip beyond this x the target
+SP_FLOOR_FACTOR = 43     # friction floor: centre >= this x coded peak slip per friction x a / g
+SP_RELEASE_MAX = 44      # a slip beyond this releases whatever the target
+SP_FREE_T = 45           # s at p_min moving with the car: the wheel rolls free (speed estimate)
+SP_KMU = 46              # coded: the tyre's peak slip per unit friction used, + wheel index (4)
+SP_CAP_WINDOW = 54       # s: the cap reads the largest deceleration over this after its trigger
+SP_RECLIMB_FRAC = 55     # slow slip below this x the centre for RECLIMB_T: the climb again
+SP_RECLIMB_T = 56        # s
+SP_RELMAX_V = 57         # m/s: RELEASE_MAX acts above this speed (and releases outright)
+SP_YW = 58               # m, coded: wheel's lateral position (left +), + wheel index (4)
+N_SLIP_PARAMS = 62
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -225,6 +261,15 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "split_ignore_lateral_g": (SP_TURN_AY, G, 0.0, 2.0),
     "climb_end_filter_ms": (SP_CLIMB_END_TAU, 1e-3, 0.0, 500.0),
     "stiff_elasticity": (SP_STIFF_E, 1.0, 0.0, 1.0),
+    "friction_cap_factor": (SP_CAP_FACTOR, 1.0, 0.0, 10.0),
+    "friction_cap_slip_ratio": (SP_CAP_TRIGGER, 1.0, 1.0, 20.0),
+    "friction_floor_factor": (SP_FLOOR_FACTOR, 1.0, 0.0, 10.0),
+    "release_slip_max": (SP_RELEASE_MAX, 1.0, 0.05, 1.0),
+    "free_rolling_time_ms": (SP_FREE_T, 1e-3, 0.0, 1000.0),
+    "friction_cap_window_ms": (SP_CAP_WINDOW, 1e-3, 0.0, 1000.0),
+    "reclimb_below_fraction": (SP_RECLIMB_FRAC, 1.0, 0.0, 1.0),
+    "reclimb_after_ms": (SP_RECLIMB_T, 1e-3, 0.0, 5000.0),
+    "release_slip_max_above_kmh": (SP_RELMAX_V, 1.0 / 3.6, 0.0, 400.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -256,7 +301,12 @@ S_LNL_HI2 = 24
 S_LNF_LO2 = 25
 S_LNL_LO2 = 26
 S_LAM_SLOW = 27          # slip through climb_end_filter_ms (ends the first climb)
-N_SLIP_STATE = 28
+S_FREE_T = 28            # s the reference has been at p_min with the wheel moving with the car
+S_LAM_PAST = 29          # lowest centre found past the peak (falling force, or a release)
+S_CAP_T = 30             # s since the friction cap was set off (-1: none pending)
+S_CAP_A = 31             # m/s^2, largest deceleration since then
+S_LOW_T = 32             # s the slow slip has been below reclimb_below_fraction of the centre
+N_SLIP_STATE = 33
 E_V_REF = 0
 E_AX_F = 1
 E_STARTED = 2
@@ -266,6 +316,7 @@ E_TURN = 4               # 1: the asymmetry was found in a turn (no yaw-moment d
 _V_SLIP_FLOOR = 0.1      # m/s, reference speeds below this are not divided by
 _CLIMB_FLOOR = 0.1      # the climb's ln-slip shortfall is capped at ln 10 (slip near or below 0)
 _F_FLOOR = 1.0           # N, forces below this carry no slope information
+_FREE_ACC = 0.5          # m/s^2: a wheel this close to the car's acceleration moves with it
 
 
 def load_slip_abs_params(path: str | Path = SLIP_ABS_FILE) -> np.ndarray:
@@ -290,13 +341,17 @@ def load_slip_abs_params(path: str | Path = SLIP_ABS_FILE) -> np.ndarray:
 
 
 def code_vehicle(sp: np.ndarray, wheel_radius: float, wheel_inertia: float,
-                 brake_gain) -> np.ndarray:
+                 brake_gain, peak_slip_per_friction=0.0, wheel_y=0.0) -> np.ndarray:
     """A copy of ``sp`` with the car's data an ECU is coded with: rolling radius [m],
-    wheel spin inertia [kg m^2] and the brake gain of each corner [N m / Pa]."""
+    wheel spin inertia [kg m^2], the brake gain of each corner [N m / Pa] and, per wheel,
+    the fitted tyre's peak slip per unit of friction used (0: not coded, the friction cap
+    and floor are off) and the wheel's lateral position from the centre line [m, left +]."""
     out = np.array(sp, float)
     out[SP_R_W] = wheel_radius
     out[SP_I_W] = wheel_inertia
     out[SP_KB:SP_KB + 4] = np.asarray(brake_gain, float)
+    out[SP_KMU:SP_KMU + 4] = np.broadcast_to(np.asarray(peak_slip_per_friction, float), 4)
+    out[SP_YW:SP_YW + 4] = np.broadcast_to(np.asarray(wheel_y, float), 4)
     return out
 
 
@@ -309,6 +364,8 @@ def slip_abs_init(sp, n_wheels):
         st[i, S_LAM_CMD] = sp[SP_LAM_INIT]
         st[i, S_DSIGN] = 1.0
         st[i, S_ELAST] = 1.0     # the linear part of the curve until measured
+        st[i, S_LAM_PAST] = sp[SP_LAM_MAX]
+        st[i, S_CAP_T] = -1.0
     return st
 
 
@@ -346,10 +403,58 @@ def _search_update(row, sp, upper, three):
     else:
         e = (lnf_hi - lnf_lo) / dl
     row[S_ELAST] = e
+    if e < 0.0:
+        row[S_LAM_PAST] = min(row[S_LAM_PAST], row[S_LAM_C])
     step = sp[SP_ES_GAIN] * (e - sp[SP_E_TARGET])
     step = min(max(step, -sp[SP_ES_STEP_MAX]), sp[SP_ES_STEP_MAX])
     lam = row[S_LAM_C] * math.exp(step)
     row[S_LAM_C] = min(max(lam, sp[SP_LAM_MIN]), sp[SP_LAM_MAX])
+
+
+@njit(cache=True)
+def _friction_bounds(row, k_mu, lam, decel, split_found, sp, dt_ecu):
+    """Bound the friction-peak estimate by the friction the car shows (step 3b).
+
+    ``k_mu`` is the fitted tyre's peak slip per unit of friction used (coded,
+    :func:`code_vehicle`): on a Magic-Formula curve the peak slip moves with the road's
+    friction (0.015 on ice, 0.13 on dry for the Sedan file) while their ratio moves by a
+    fifth, so ``k_mu a / g`` (``a`` the car's deceleration, the friction the four wheels
+    use) estimates the slip of the road's peak.
+
+    - **Cap**: a slip beyond ``friction_cap_slip_ratio`` times the target shows the centre
+      above the road's peak (the first lock on ice, a road that lost its grip).  Once the
+      car's deceleration has settled (the largest over ``friction_cap_window_ms``), the
+      centre is capped at ``friction_cap_factor k_mu a / g``, and the search's stored halves
+      are dropped (they belong to the old centre).
+    - **Floor**: on a uniform road and with the wheel not running away, the centre is at
+      least ``friction_floor_factor k_mu a / g``: at low speed the search has only a few
+      dither periods in the whole stop (from 30 km/h on dry the centre stayed at its start,
+      0.08, against a peak at 0.13).  The floor stays below the lowest centre at which the
+      wheel was found past its peak (``S_LAM_PAST``: the search read a falling force, or
+      the wheel ran to a release), so on a tyre whose peak lies lower than the coded ratio
+      says, the floor gives way to the search."""
+    if k_mu <= 0.0:
+        return
+    if sp[SP_CAP_FACTOR] > 0.0 and row[S_CAP_T] < 0.0 \
+            and lam > sp[SP_CAP_TRIGGER] * row[S_LAM_CMD]:
+        row[S_CAP_T] = 0.0
+        row[S_CAP_A] = decel
+    if row[S_CAP_T] >= 0.0:
+        row[S_CAP_A] = max(row[S_CAP_A], decel)
+        if row[S_CAP_T] < sp[SP_CAP_WINDOW]:
+            row[S_CAP_T] += dt_ecu
+            return
+        cap = max(sp[SP_CAP_FACTOR] * k_mu * row[S_CAP_A] / G, sp[SP_LAM_MIN])
+        if cap < row[S_LAM_C]:
+            row[S_LAM_C] = cap
+            row[S_HAVE] = 0.0
+        row[S_CAP_T] = -1.0
+        return
+    if sp[SP_FLOOR_FACTOR] > 0.0 and not split_found \
+            and lam <= sp[SP_CAP_TRIGGER] * row[S_LAM_CMD]:
+        floor = min(sp[SP_FLOOR_FACTOR] * k_mu * decel / G,
+                    row[S_LAM_PAST] / (1.0 + sp[SP_DITHER]))
+        row[S_LAM_C] = min(max(row[S_LAM_C], floor), sp[SP_LAM_MAX])
 
 
 @njit(cache=True)
@@ -396,10 +501,13 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu):
     u = sp[SP_W_C] * err + row[S_INT]
     t_b = row[S_FORCE] * r + iw * ((1.0 - lam) * decel + v * u) / r
     p_raw = t_b / kb
-    if lam > sp[SP_RELEASE] * row[S_LAM_CMD]:
+    past_max = lam > sp[SP_RELEASE_MAX] and v > sp[SP_RELMAX_V]
+    if lam > sp[SP_RELEASE] * row[S_LAM_CMD] or past_max:
         # far past the target the wheel is locking: dump to the floor, outright (a
         # reference of 0, which the corner dumps at its fastest: controllers/pid.py) while
-        # the corner holds a high pressure and the car is fast (slip_abs.yaml)
+        # the corner holds a high pressure and the car is fast (slip_abs.yaml).  The wheel
+        # ran past its peak at this centre: the friction floor stays below it from now on
+        row[S_LAM_PAST] = min(row[S_LAM_PAST], row[S_LAM_C])
         if v > sp[SP_OUTRIGHT_V] and row[S_P_F] > sp[SP_OUTRIGHT_P]:
             return 0.0
         p_raw = sp[SP_P_MIN]
@@ -473,6 +581,19 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
         # a wheel spinning up after a deep slip overshoots the car for tens of ms (carcass
         # wind-up): it may lift the estimate above the ramp only at a bounded rate
         est[E_V_REF] = max(ramp, min(v_max, ramp + sp[SP_REF_RISE] * dt_ecu))
+        # a wheel held at the lowest reference for free_rolling_time, its acceleration
+        # the car's all along (not spinning up from a slip), rolls free with the car: the
+        # estimate comes down to it.  An estimate left above the car (a recovering wheel's
+        # overshoot lifts it, and it then falls only with the accelerometer) makes every
+        # slip look too large; on ice, where the targets are ~0.01, 1.5 % too high held
+        # the wheels released for seconds.  In a turn a wheel rolls at the car's speed
+        # less the yaw rate times its lateral position (the yaw-rate sensor, the coded
+        # track): the inner wheels slower
+        if sp[SP_FREE_T] > 0.0:
+            for i in range(n):
+                if state[i, S_FREE_T] >= sp[SP_FREE_T]:
+                    est[E_V_REF] = min(est[E_V_REF],
+                                       state[i, S_V_WHEEL] + yaw_rate * sp[SP_YW + i])
     else:
         est[E_V_REF] = v_max
         est[E_AX_F] = ax_meas
@@ -594,6 +715,16 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
                 row[S_SUM_F] = 0.0
                 row[S_SUM_L] = 0.0
                 row[S_SUM_N] = 0.0
+            # -- the friction level bounds the peak estimate (step 3b) --
+            _friction_bounds(row, sp[SP_KMU + i], lam, decel, split_found, sp, dt_ecu)
+            # -- a wheel far below its target for long climbs again (step 5) --
+            if sp[SP_RECLIMB_FRAC] > 0.0 \
+                    and row[S_LAM_SLOW] < sp[SP_RECLIMB_FRAC] * row[S_LAM_C]:
+                row[S_LOW_T] += dt_ecu
+                if row[S_LOW_T] >= sp[SP_RECLIMB_T] and not split_found:
+                    row[S_REACHED] = 0.0
+            else:
+                row[S_LOW_T] = 0.0
             row[S_LAM_CMD] = row[S_LAM_C] * (1.0 + sp[SP_DITHER] * row[S_DSIGN])
             # -- slip regulation: the wheel-spin equation inverted (see step 4) --
             p = _regulate(row, lam, v_div, decel, p_drv, kb, r, iw, sp, dt_ecu)
@@ -604,3 +735,7 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
             row[S_INT] = int_before
         row[S_P_REF] = p
         p_ref_out[i] = p
+        if control and p <= sp[SP_P_MIN] * 1.001 and abs(row[S_ACC] + decel) < _FREE_ACC:
+            row[S_FREE_T] += dt_ecu
+        else:
+            row[S_FREE_T] = 0.0

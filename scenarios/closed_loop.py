@@ -51,6 +51,7 @@ from scenarios.result import (
 from scenarios.schema import Scenario
 from vehicle import chassis as ch
 from vehicle import powertrain as pw
+from vehicle.ideal_stop import tyre_peak_slip_per_friction
 from vehicle.parameters import TYRE_SETS, check_vehicle_tyre, load_vehicle, vehicle_path
 from vehicle.tir import load_tyre, with_scaling
 
@@ -319,6 +320,13 @@ def _road(sc: Scenario) -> np.ndarray:
     return road
 
 
+# the slip-control ECU is coded with the fitted tyre's peak slip per unit friction at the
+# wheel loads of a 0.8 g stop (controllers/slip_abs.py, step 3b): the front wheels carry
+# more than their static load whenever the estimate matters; at static loads the Sedan
+# tyre's high -> low lock at 120 km/h rose from 0.130 s to 0.162 s (R13-H: 0.15)
+_CODED_DECEL_G = 0.8
+
+
 def prepare(sc: Scenario) -> dict:
     """Load and pack every parameter set the scenario names (the Python side of the loop)."""
     src = sc.source
@@ -358,11 +366,13 @@ def prepare(sc: Scenario) -> dict:
     with referenced(src, "abs.params"):
         if sc.abs_type == "slip":
             # the slip-control ECU is coded with the car's radius, wheel inertia and brake
-            # gains
+            # gains, and with its tyre's peak slip per unit friction
             sp = (sa.load_slip_abs_params() if sc.abs_params == "default"
                   else sa.load_slip_abs_params(sc.abs_params))
             ap = sa.code_vehicle(sp, float(pv[ch.P_RW]), float(pv[ch.P_IW]),
-                                 cp[:, co.CP_TB_GAIN])
+                                 cp[:, co.CP_TB_GAIN],
+                                 tyre_peak_slip_per_friction(pv, decel_g=_CODED_DECEL_G),
+                                 pv[ch.P_YW:ch.P_YW + 4])
         else:
             abs_file = ab.ABS_FILE if sc.abs_params == "default" else sc.abs_params
             ap = ab.load_abs_params(abs_file, wheel_radius_m=float(pv[ch.P_RW]))

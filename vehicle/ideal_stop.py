@@ -192,3 +192,31 @@ def tyre_limited_stop(pv, mu, v0: float, n: int = 400) -> dict:
     s_band = float(np.interp(vb, vs, x) - np.interp(ve, vs, x))
     return {"distance_m": float(x[-1]), "mfdd_mps2": (vb**2 - ve**2) / (2.0 * s_band),
             "decel_v0_mps2": float(a[-1]), "decel_low_mps2": float(np.interp(ve, vs, a))}
+
+
+def tyre_peak_slip_per_friction(pv, v: float = 20.0, decel_g: float = 0.0) -> np.ndarray:
+    """Per wheel (FL, FR, RL, RR): the slip of the tyre's force peak over the friction it
+    uses there, ``kappa_peak / (Fx_peak / Fz)``, on a road of friction 1 at ``v`` [m/s] and
+    at the wheel's load in a steady stop at ``decel_g`` g (0: static; the load transfer as
+    in :func:`tyre_limited_deceleration`).
+
+    What the slip-control ECU is coded with for the fitted tyre, as it is with the rolling
+    radius (``controllers/slip_abs.py``, step 3b).  The slip stiffness does not scale with
+    the road's friction while the peak force does, so the peak slip moves with the friction
+    (the brush model's full-sliding slip ``3 mu Fz / C_kappa``: Pacejka, *Tyre and Vehicle
+    Dynamics*, 3rd ed., sec. 3.2) and their ratio much less: on the Sedan file from mu 1.2
+    to 0.1 the peak slip falls tenfold (0.15 -> 0.015), the ratio rises by a fifth (0.119
+    -> 0.140 at 6.5 kN).  The car's deceleration over g times it estimates the peak slip of
+    the road the car is on.  Sedan file (LMUV 0.15) at 0.8 g: 0.122 front, 0.123 rear."""
+    m, g = pv[ch.P_M], pv[ch.P_G]
+    xf, xr = pv[ch.P_XW], -pv[ch.P_XW + 2]
+    wb = xf + xr
+    tp = pv[ch.P_TYRE:]
+    out = np.empty(4)
+    dfz = m * decel_g * g * pv[ch.P_H] / wb / 2.0
+    for i in range(4):
+        fz = m * g * pv[ch.P_COS_GRADE] * (xr if i < 2 else xf) / wb / 2.0 \
+            + (dfz if i < 2 else -dfz)
+        f, k = peak_braking_force(fz, 1.0, tp, v)
+        out[i] = k / (f / fz)
+    return out

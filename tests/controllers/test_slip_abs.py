@@ -11,6 +11,7 @@ bench/slip_abs_catalogue.py; these are its fast cases.
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -152,11 +153,18 @@ def test_stiff_tyre_at_speed_the_search_leaves_its_start_and_finds_the_peak(tmp_
     # the regulator moved the slip 0.001 for a 0.012 dither and the search stayed at its
     # initial 0.08 (utilisation 0.894); stiff_elasticity lets it climb where the force
     # shows a slope (0.909)
+    # (both without the friction floor, step 3b, which since lifts the centre from below
+    # and hides the search's own climb: 0.978 with the floor and the rule)
     tyre, car = suv_car
-    sc = dataclasses.replace(_scenario(100, 1.0), tyre_file=tyre, vehicle=car)
+    text = sa.SLIP_ABS_FILE.read_text().replace("friction_floor_factor: 0.8",
+                                                 "friction_floor_factor: 0.0")
+    assert "friction_floor_factor: 0.0" in text
+    on = tmp_path / "no_floor.yaml"
+    on.write_text(text)
+    sc = dataclasses.replace(_scenario(100, 1.0), tyre_file=tyre, vehicle=car,
+                             abs_params=str(on))
     u_on, res = _utilisation(sc)
     off = tmp_path / "no_stiff.yaml"
-    text = sa.SLIP_ABS_FILE.read_text()
     off.write_text(text.replace("stiff_elasticity: 0.2", "stiff_elasticity: 0.0"))
     assert "stiff_elasticity: 0.0" in off.read_text()
     u_off, res_off = _utilisation(dataclasses.replace(sc, abs_params=str(off)))
@@ -294,3 +302,177 @@ def test_slip_target_is_in_the_trace_and_follows_the_road():
     # loads), not past it and not on the linear part; the relaxation lag of the force
     # makes the measured elasticity read low, so the search stops short of the peak
     assert 0.06 < mid(dry) < 0.16
+
+
+# ---- friction bounds on the peak estimate (step 3b) and the speed estimate ----------------
+
+def _variant(tmp_path, name, **values):
+    """The shipped parameter file with ``key: value`` lines replaced (asserted present)."""
+    text = sa.SLIP_ABS_FILE.read_text()
+    for key, value in values.items():
+        lines = [x for x in text.splitlines() if x.startswith(f"{key}:")]
+        assert len(lines) == 1, key
+        text = text.replace(lines[0], f"{key}: {value}")
+    f = tmp_path / f"{name}.yaml"
+    f.write_text(text)
+    return str(f)
+
+
+def _sedan_with_stiffness(tmp_path, lkx):
+    """The Sedan .tir with its slip-stiffness scaling LKX set (a stiffer tyre whose peak
+    lies at a lower slip)."""
+    from vehicle.parameters import TYRE_SETS
+    text = Path(TYRE_SETS["sedan_pac2002"][1]).read_text()
+    lines = [x for x in text.splitlines() if x.split("=")[0].strip() == "LKX"]
+    assert len(lines) == 1
+    f = tmp_path / f"sedan_lkx_{lkx}.tir"
+    f.write_text(text.replace(lines[0], f"LKX = {lkx}"))
+    return str(f)
+
+
+def test_coded_peak_slip_per_friction_is_the_curves_and_hardly_moves_with_the_road(tmp_path):
+    from vehicle.ideal_stop import tyre_peak_slip_per_friction
+    from vehicle.tyre import tyre_forces
+    pv = prepare(_scenario(100, 1.0))["pv"]
+    tp = pv[ch.P_TYRE:ch.P_TYRE + ch.N_TYRE]
+    coded = tyre_peak_slip_per_friction(pv, v=20.0, decel_g=0.8)
+    # hand calculation: the front wheel's load in a 0.8 g stop, a dense scan of its curve
+    m, g, h = pv[ch.P_M], pv[ch.P_G], pv[ch.P_H]
+    xf, xr = pv[ch.P_XW], -pv[ch.P_XW + 2]
+    fz = m * g * xr / (xf + xr) / 2 + m * 0.8 * g * h / (xf + xr) / 2
+    ks = np.linspace(1e-3, 0.4, 4000)
+    fx = np.array([-tyre_forces(-k, 0.0, fz, 1.0, tp, False, 1.0, 20.0)[0] for k in ks])
+    j = int(fx.argmax())
+    assert coded[0] == pytest.approx(ks[j] / (fx[j] / fz), rel=2e-3)
+    assert coded[0] == coded[1] and coded[2] == coded[3]          # left and right alike
+    # from mu 1.2 to 0.1 the peak slip moves tenfold (0.15 -> 0.015), the ratio by less
+    # than a quarter, and upward on low roads (0.119 -> 0.140 at this load): read from the
+    # dry curve, it puts the floor lower, not higher, on ice
+    for mu in (0.1, 0.3, 0.7, 1.0, 1.2):
+        f, k = peak_braking_force(fz, mu, tp, 20.0)
+        assert 0.95 * coded[0] <= k / (f / fz) <= 1.25 * coded[0]
+    # a tyre 1.8x as stiff in slip puts its peak at ~1 / 1.8 of the slip: so does the ratio
+    stiff = prepare(dataclasses.replace(_scenario(100, 1.0),
+                                        tyre_file=_sedan_with_stiffness(tmp_path, 1.8)))["pv"]
+    assert tyre_peak_slip_per_friction(stiff, 20.0, 0.8)[0] / coded[0] == pytest.approx(
+        1 / 1.8, rel=0.1)
+
+
+def _regulated_row(sp, lam_c):
+    st = sa.slip_abs_init(sp, 4)
+    row = st[0]
+    row[sa.S_MODE], row[sa.S_LAM_C] = 1.0, lam_c
+    row[sa.S_LAM_CMD] = lam_c * (1 + sp[sa.SP_DITHER])
+    return row
+
+
+def test_friction_cap_waits_for_the_deceleration_then_caps_the_centre():
+    sp = sa.load_slip_abs_params()
+    k_mu, dt = 0.12, 0.005
+    row = _regulated_row(sp, 0.08)
+    row[sa.S_HAVE] = 3.0
+    lam = 2.5 * row[sa.S_LAM_CMD]                  # the wheel runs far past its target
+    decels = np.linspace(0.5, 1.0, 60)             # the car's deceleration still rising
+    for i, a in enumerate(decels):
+        sa._friction_bounds(row, k_mu, lam, a, False, sp, dt)
+        if i * dt < sp[sa.SP_CAP_WINDOW] - 1e-9:
+            assert row[sa.S_LAM_C] == 0.08         # waits out the window
+        elif row[sa.S_CAP_T] < 0.0:
+            break
+    # capped at factor x ratio x the largest deceleration of the window, halves dropped
+    a_max = decels[int(round(sp[sa.SP_CAP_WINDOW] / dt))]
+    # (the window's end falls on its 20th or 21st cycle: the decelerations differ by 0.9 %)
+    assert row[sa.S_LAM_C] == pytest.approx(sp[sa.SP_CAP_FACTOR] * k_mu * a_max / sa.G,
+                                            rel=0.01)
+    assert row[sa.S_HAVE] == 0.0 and row[sa.S_CAP_T] == -1.0
+    # a centre already below the cap stays where it is
+    row = _regulated_row(sp, 0.01)
+    for a in decels:
+        sa._friction_bounds(row, k_mu, 2.5 * row[sa.S_LAM_CMD], a, False, sp, dt)
+    assert row[sa.S_LAM_C] == 0.01
+
+
+def test_friction_floor_lifts_the_centre_but_never_past_a_peak_it_found():
+    sp = sa.load_slip_abs_params()
+    k_mu, a = 0.122, 9.5
+    floor = sp[sa.SP_FLOOR_FACTOR] * k_mu * a / sa.G
+    row = _regulated_row(sp, 0.08)
+    sa._friction_bounds(row, k_mu, row[sa.S_LAM_CMD], a, False, sp, 0.005)
+    assert row[sa.S_LAM_C] == pytest.approx(floor)                   # 0.0946 > 0.08
+    # found past the peak at 0.09: the floor stays below 0.09 / (1 + dither)
+    row = _regulated_row(sp, 0.07)
+    row[sa.S_LAM_PAST] = 0.09
+    sa._friction_bounds(row, k_mu, row[sa.S_LAM_CMD], a, False, sp, 0.005)
+    assert row[sa.S_LAM_C] == pytest.approx(0.09 / (1 + sp[sa.SP_DITHER]))
+    # not on a split road, not while the wheel runs away, not uncoded
+    for split, lam, k in ((True, 0.09, k_mu), (False, 0.3, k_mu), (False, 0.09, 0.0)):
+        row = _regulated_row(sp, 0.08)
+        sa._friction_bounds(row, k, lam, a, split, sp, 0.005)
+        assert row[sa.S_LAM_C] == 0.08
+
+
+def test_above_50_kmh_a_slip_past_0_3_releases_outright_and_marks_the_centre():
+    r, iw, kb = 0.336, 1.2, 3e-4
+    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    assert sp[sa.SP_RELEASE_MAX] == pytest.approx(0.3)
+    for v, released in ((20.0, True), (10.0, False)):       # 72 and 36 km/h
+        row = _regulated_row(sp, 0.09)
+        row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, 3000.0, 60e5
+        # 0.35 is below release_factor x target (0.52) but beyond release_slip_max
+        p = sa._regulate(row, 0.35, v, 8.0, 150e5, kb, r, iw, sp, 0.005)
+        if released:
+            assert p == 0.0 and row[sa.S_LAM_PAST] == 0.09      # outright, past its peak
+        else:
+            assert p > 10e5 and row[sa.S_LAM_PAST] == sp[sa.SP_LAM_MAX]
+
+
+def test_speed_estimate_comes_down_to_a_wheel_that_rolls_free():
+    # the estimate 3 % above four wheels at 10 m/s with their targets at 0.005: every
+    # slip reads 0.03, every reference goes to p_min, and the estimate falls only as fast
+    # as the car (here not at all): without the rule it stays there
+    sp0 = sa.code_vehicle(sa.load_slip_abs_params(), 0.336, 1.2, np.full(4, 3e-4), 0.12)
+    for t_free, stuck in ((sp0[sa.SP_FREE_T], False), (0.0, True)):
+        sp = sp0.copy()
+        sp[sa.SP_FREE_T] = t_free
+        st = sa.slip_abs_init(sp, 4)
+        out, p_corner = np.zeros(4), np.full(4, 0.5e5)
+        omega = np.full(4, 10.0 / 0.336)
+        sa.slip_abs_step(st, omega, np.full(4, 80e5), 0.0, 0.0, p_corner, sp, 0.005, out,
+                         True)
+        st[4, sa.E_V_REF] = 10.3
+        for i in range(4):
+            st[i, sa.S_MODE], st[i, sa.S_LAM_C], st[i, sa.S_REACHED] = 1.0, 0.005, 1.0
+        for _ in range(40):                          # 0.2 s
+            sa.slip_abs_step(st, omega, np.full(4, 80e5), 0.0, 0.0, p_corner, sp, 0.005,
+                             out, True)
+            p_corner[:] = out
+        if stuck:
+            assert st[4, sa.E_V_REF] > 10.29 and np.all(out == sp[sa.SP_P_MIN])
+        else:
+            assert st[4, sa.E_V_REF] == pytest.approx(10.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("kmh, mu, key, on_min, off_max", [
+    (30, 1.0, "friction_floor_factor", 0.95, 0.94),      # measured 0.955 and 0.931
+    (30, 0.1, "friction_cap_factor", 0.90, 0.85),        # measured 0.963 and 0.799
+])
+def test_friction_bounds_use_the_road_in_short_stops(tmp_path, kmh, mu, key, on_min, off_max):
+    sc = _scenario(kmh, mu)
+    u_on, res = _utilisation(sc)
+    off = _variant(tmp_path, "off", **{key: 0.0})
+    u_off, _ = _utilisation(dataclasses.replace(sc, abs_params=off))
+    assert u_on >= on_min and u_off <= off_max
+    tr = res.trace
+    for c in CORNERS:
+        assert metrics.wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"],
+                                            15 / 3.6) <= 0.15
+
+
+def test_a_stiffer_tyre_than_coded_keeps_its_utilisation(tmp_path):
+    # the ECU is coded with the fitted tyre's own ratio, so the floor follows a tyre whose
+    # peak lies at a lower slip: the Sedan file at LKX 1.8 (peak slip 0.075 on dry, against
+    # 0.13; an absolute floor of 0.10 a / g, the Sedan tyre's, held it past its peak: 0.87)
+    sc = dataclasses.replace(_scenario(100, 1.0),
+                             tyre_file=_sedan_with_stiffness(tmp_path, 1.8))
+    u, _ = _utilisation(sc)
+    assert u >= 0.95                                    # measured 0.987
