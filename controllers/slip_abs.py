@@ -223,7 +223,8 @@ SP_RECLIMB_FRAC = 55     # slow slip below this x the centre for RECLIMB_T: the 
 SP_RECLIMB_T = 56        # s
 SP_RELMAX_V = 57         # m/s: RELEASE_MAX acts above this speed (and releases outright)
 SP_YW = 58               # m, coded: wheel's lateral position (left +), + wheel index (4)
-N_SLIP_PARAMS = 62
+SP_REL_DEEP_T = 62       # s released and still past the threshold: the release goes outright
+N_SLIP_PARAMS = 63
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -270,6 +271,7 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "reclimb_below_fraction": (SP_RECLIMB_FRAC, 1.0, 0.0, 1.0),
     "reclimb_after_ms": (SP_RECLIMB_T, 1e-3, 0.0, 5000.0),
     "release_slip_max_above_kmh": (SP_RELMAX_V, 1.0 / 3.6, 0.0, 400.0),
+    "release_outright_after_ms": (SP_REL_DEEP_T, 1e-3, 0.0, 5000.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -306,7 +308,8 @@ S_LAM_PAST = 29          # lowest centre found past the peak (falling force, or 
 S_CAP_T = 30             # s since the friction cap was set off (-1: none pending)
 S_CAP_A = 31             # m/s^2, largest deceleration since then
 S_LOW_T = 32             # s the slow slip has been below reclimb_below_fraction of the centre
-N_SLIP_STATE = 33
+S_REL_T = 33             # s the wheel has been past the release threshold
+N_SLIP_STATE = 34
 E_V_REF = 0
 E_AX_F = 1
 E_STARTED = 2
@@ -317,6 +320,9 @@ _V_SLIP_FLOOR = 0.1      # m/s, reference speeds below this are not divided by
 _CLIMB_FLOOR = 0.1      # the climb's ln-slip shortfall is capped at ln 10 (slip near or below 0)
 _F_FLOOR = 1.0           # N, forces below this carry no slope information
 _FREE_ACC = 0.5          # m/s^2: a wheel this close to the car's acceleration moves with it
+_FREE_SLIP = 0.05        # ... and this close to the estimate: further below it is a wheel
+#                          locked (at standstill on glare ice its acceleration is the car's
+#                          0.2 m/s^2 too), not an estimate off by an overshoot's 1-2 %
 
 
 def load_slip_abs_params(path: str | Path = SLIP_ABS_FILE) -> np.ndarray:
@@ -508,9 +514,18 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu):
         # the corner holds a high pressure and the car is fast (slip_abs.yaml).  The wheel
         # ran past its peak at this centre: the friction floor stays below it from now on
         row[S_LAM_PAST] = min(row[S_LAM_PAST], row[S_LAM_C])
+        row[S_REL_T] += dt_ecu
         if v > sp[SP_OUTRIGHT_V] and row[S_P_F] > sp[SP_OUTRIGHT_P]:
             return 0.0
+        # still past the threshold after release_outright_after at p_min and not spinning
+        # up: the pads' drag at p_min is most of what the tyre gives to spin the wheel up
+        # (glare ice), so off
+        if sp[SP_REL_DEEP_T] > 0.0 and row[S_REL_T] > sp[SP_REL_DEEP_T] \
+                and row[S_ACC] + decel < _FREE_ACC:
+            return 0.0
         p_raw = sp[SP_P_MIN]
+    else:
+        row[S_REL_T] = 0.0
     p = min(max(p_raw, sp[SP_P_MIN]), p_drv)
     p_climb = _climb(row, lam, sp, dt_ecu)
     if p_climb > p:
@@ -582,7 +597,8 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
         # wind-up): it may lift the estimate above the ramp only at a bounded rate
         est[E_V_REF] = max(ramp, min(v_max, ramp + sp[SP_REF_RISE] * dt_ecu))
         # a wheel held at the lowest reference for free_rolling_time, its acceleration
-        # the car's all along (not spinning up from a slip), rolls free with the car: the
+        # the car's and its slip under 5 % all along (not spinning up from a slip, not
+        # locked), rolls free with the car: the
         # estimate comes down to it.  An estimate left above the car (a recovering wheel's
         # overshoot lifts it, and it then falls only with the accelerometer) makes every
         # slip look too large; on ice, where the targets are ~0.01, 1.5 % too high held
@@ -735,7 +751,8 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
             row[S_INT] = int_before
         row[S_P_REF] = p
         p_ref_out[i] = p
-        if control and p <= sp[SP_P_MIN] * 1.001 and abs(row[S_ACC] + decel) < _FREE_ACC:
+        if control and p <= sp[SP_P_MIN] * 1.001 and abs(row[S_ACC] + decel) < _FREE_ACC \
+                and row[S_SLIP] < _FREE_SLIP:
             row[S_FREE_T] += dt_ecu
         else:
             row[S_FREE_T] = 0.0

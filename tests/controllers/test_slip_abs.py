@@ -476,3 +476,48 @@ def test_a_stiffer_tyre_than_coded_keeps_its_utilisation(tmp_path):
                              tyre_file=_sedan_with_stiffness(tmp_path, 1.8))
     u, _ = _utilisation(sc)
     assert u >= 0.95                                    # measured 0.987
+
+
+def test_free_rolling_rule_ignores_a_locked_wheel():
+    # a wheel locked at standstill on glare ice moves with the car's 0.2 m/s^2 too, but its
+    # slip is 1: it must not pull the estimate down (it took it to 0, the ECU switched off
+    # and handed the driver's 150 bar back)
+    sp = sa.code_vehicle(sa.load_slip_abs_params(), 0.336, 1.2, np.full(4, 3e-4), 0.12)
+    st = sa.slip_abs_init(sp, 4)
+    out, p_corner = np.zeros(4), np.full(4, 0.5e5)
+    sa.slip_abs_step(st, np.full(4, 10.0 / 0.336), np.full(4, 80e5), 0.0, 0.0, p_corner, sp,
+                     0.005, out, True)
+    for i in range(4):
+        st[i, sa.S_MODE], st[i, sa.S_REACHED] = 1.0, 1.0
+    for _ in range(60):                                     # 0.3 s, all four locked
+        sa.slip_abs_step(st, np.zeros(4), np.full(4, 80e5), -0.2, 0.0, p_corner, sp,
+                         0.005, out, True)
+        p_corner[:] = out
+    assert st[4, sa.E_V_REF] == pytest.approx(10.0 - 0.3 * (0.2 + sp[sa.SP_RAMP_MARGIN]),
+                                              abs=0.01)
+
+
+def test_a_wheel_that_does_not_spin_up_at_p_min_is_released_outright():
+    r, iw, kb = 0.336, 1.2, 3e-4
+    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    t_deep = sp[sa.SP_REL_DEEP_T]
+    for acc, t_past, expect in ((-2.0, t_deep + 0.01, 0.0),          # stuck: pads off
+                                (-2.0, t_deep - 0.01, sp[sa.SP_P_MIN]),  # not yet
+                                (40.0, t_deep + 0.01, sp[sa.SP_P_MIN])):  # spinning up
+        row = _regulated_row(sp, 0.01)
+        row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, 80.0, 0.6e5
+        row[sa.S_ACC], row[sa.S_REL_T] = acc, t_past - 0.005
+        # 36 km/h: below the outright release's 15 bar, a slip of 0.9 past 5 x 0.0115
+        assert sa._regulate(row, 0.9, 10.0, 0.2, 150e5, kb, r, iw, sp, 0.005) == expect
+
+
+def test_suv_tyre_on_glare_ice_stops(tmp_path, suv_car):
+    # mu 0.05 from 50 km/h: all four wheels locked at the first application and, held at
+    # p_min (19.5 N m of pad drag against ~32 N m of tyre torque), never came back
+    tyre, car = suv_car
+    sc = dataclasses.replace(_scenario(50, 0.05), tyre_file=tyre, vehicle=car, t_end=60.0)
+    tr = simulate(sc).trace
+    assert tr["vx_mps"][-1] < 0.1                            # stopped: measured 250 m
+    off = _variant(tmp_path, "no_deep_release", release_outright_after_ms=0.0)
+    tr_off = simulate(dataclasses.replace(sc, abs_params=off)).trace
+    assert tr_off["vx_mps"][-1] > 3.0                        # 13.9 -> 4.2 m/s in 60 s
