@@ -117,6 +117,7 @@ constant        unit    meaning (wheel rows)
 ``S_CAP_T``     s       time since the friction cap was set off (-1: none pending)
 ``S_CAP_A``     m/s^2   largest car deceleration since then
 ``S_LOW_T``     s       time the slow slip has been below ``reclimb_below_fraction``
+``S_REL_T``     s       time the wheel has been past the release threshold
 ==============  ======  =========================================================
 
 Estimator row: ``E_V_REF`` (m/s), ``E_AX_F`` (filtered accelerometer, m/s^2),
