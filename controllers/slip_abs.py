@@ -17,7 +17,10 @@ Per ECU cycle and wheel
    fastest wheel (no braked wheel turns faster than the car rolls).  A wheel held at the
    lowest reference for ``free_rolling_time_ms`` while it moves with the car rolls free,
    and the estimate comes down to it (an estimate lifted above the car by a recovering
-   wheel's overshoot would otherwise only fall with the accelerometer).
+   wheel's overshoot would otherwise only fall with the accelerometer).  In a turn each
+   wheel moves at the car's speed less the yaw rate times its lateral position (the
+   yaw-rate sensor and the coded track): the lower bound takes the car speed each wheel
+   implies, and each wheel's slip is taken against its own hub's speed.
 2. **Tyre force from the wheel-spin equation** ``I_w domega/dt = F_x R - T_b`` with
    ``T_b = k_b p`` (the corner's pressure sensor and the brake gain the ECU is coded with):
    ``F = (k_b p + I_w domega/dt) / R`` (braking force, positive), both signals through the
@@ -585,7 +588,9 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
         else:
             row[S_P_F] = p_meas[i]
         row[S_V_WHEEL] = v_w
-        v_max = max(v_max, v_w)
+        # the car's speed this wheel implies: in a turn a wheel rolls at the car's speed
+        # less the yaw rate times its lateral position
+        v_max = max(v_max, v_w + yaw_rate * sp[SP_YW + i])
         # wheel-spin equation: braking force = (T_b + I_w domega/dt) / R
         row[S_FORCE] = (sp[SP_KB + i] * row[S_P_F] + iw * row[S_ACC] / r) / r
 
@@ -660,8 +665,11 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
 
     for i in range(n):
         row = state[i]
-        lam_raw = 1.0 - row[S_V_WHEEL] / v_div
-        lam_dot = -(row[S_ACC] + (1.0 - lam_raw) * decel) / v_div
+        # slip against the speed this wheel's hub moves at (less the yaw rate times its
+        # lateral position: in a turn the inner wheels roll slower than the car)
+        v_hub = max(v_div - yaw_rate * sp[SP_YW + i], _V_SLIP_FLOOR)
+        lam_raw = 1.0 - row[S_V_WHEEL] / v_hub
+        lam_dot = -(row[S_ACC] + (1.0 - lam_raw) * decel) / v_hub
         # the regulator sees the slip through a low-pass: the wheel speed rings with the
         # tyre carcass (wheel inertia on the carcass spring) faster than the loop can act
         row[S_SLIP] += k_s * (lam_raw - row[S_SLIP])

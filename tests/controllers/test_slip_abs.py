@@ -521,3 +521,19 @@ def test_suv_tyre_on_glare_ice_stops(tmp_path, suv_car):
     off = _variant(tmp_path, "no_deep_release", release_outright_after_ms=0.0)
     tr_off = simulate(dataclasses.replace(sc, abs_params=off)).trace
     assert tr_off["vx_mps"][-1] > 3.0                        # 13.9 -> 4.2 m/s in 60 s
+
+
+def test_in_a_turn_each_wheel_rolling_free_reads_no_slip_and_the_estimate_is_the_cars():
+    # 22 m/s in a 0.22 rad/s left turn: the left wheels roll 0.17 m/s slower than the car's
+    # centre, the right ones faster; against one speed the inner slip read 0.8 % and the
+    # outer wheel set the estimate 0.8 % high
+    r, v, yaw = 0.336, 22.0, 0.22
+    y = np.array([0.77, -0.77, 0.755, -0.755])
+    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, 1.2, np.full(4, 3e-4), 0.12, y)
+    st = sa.slip_abs_init(sp, 4)
+    out = np.zeros(4)
+    omega = (v - yaw * y) / r
+    for _ in range(40):
+        sa.slip_abs_step(st, omega, np.zeros(4), 0.0, yaw, np.zeros(4), sp, 0.005, out, True)
+    assert st[4, sa.E_V_REF] == pytest.approx(v, rel=1e-9)
+    assert np.abs(st[:4, sa.S_SLIP]).max() < 1e-9
