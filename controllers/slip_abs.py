@@ -578,6 +578,7 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
     started = est[E_STARTED] > 0.5
     k_w = dt_ecu / (sp[SP_ACC_FILTER_TAU] + dt_ecu)
     v_max = 0.0
+    v_free = np.inf
     for i in range(n):
         row = state[i]
         v_w = omega[i] * r
@@ -589,8 +590,12 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
             row[S_P_F] = p_meas[i]
         row[S_V_WHEEL] = v_w
         # the car's speed this wheel implies: in a turn a wheel rolls at the car's speed
-        # less the yaw rate times its lateral position
-        v_max = max(v_max, v_w + yaw_rate * sp[SP_YW + i])
+        # less the yaw rate times its lateral position (the yaw-rate sensor, the coded
+        # track)
+        v_car = v_w + yaw_rate * sp[SP_YW + i]
+        v_max = max(v_max, v_car)
+        if sp[SP_FREE_T] > 0.0 and row[S_FREE_T] >= sp[SP_FREE_T]:
+            v_free = min(v_free, v_car)
         # wheel-spin equation: braking force = (T_b + I_w domega/dt) / R
         row[S_FORCE] = (sp[SP_KB + i] * row[S_P_F] + iw * row[S_ACC] / r) / r
 
@@ -602,20 +607,13 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
         # a wheel spinning up after a deep slip overshoots the car for tens of ms (carcass
         # wind-up): it may lift the estimate above the ramp only at a bounded rate
         est[E_V_REF] = max(ramp, min(v_max, ramp + sp[SP_REF_RISE] * dt_ecu))
-        # a wheel held at the lowest reference for free_rolling_time, its acceleration
-        # the car's and its slip under 5 % all along (not spinning up from a slip, not
-        # locked), rolls free with the car: the
-        # estimate comes down to it.  An estimate left above the car (a recovering wheel's
-        # overshoot lifts it, and it then falls only with the accelerometer) makes every
-        # slip look too large; on ice, where the targets are ~0.01, 1.5 % too high held
-        # the wheels released for seconds.  In a turn a wheel rolls at the car's speed
-        # less the yaw rate times its lateral position (the yaw-rate sensor, the coded
-        # track): the inner wheels slower
-        if sp[SP_FREE_T] > 0.0:
-            for i in range(n):
-                if state[i, S_FREE_T] >= sp[SP_FREE_T]:
-                    est[E_V_REF] = min(est[E_V_REF],
-                                       state[i, S_V_WHEEL] + yaw_rate * sp[SP_YW + i])
+        # a wheel held at the lowest reference for free_rolling_time, its acceleration the
+        # car's and its slip under 5 % all along (not spinning up from a slip, not locked),
+        # rolls free with the car: the estimate comes down to the car speed it implies.  An
+        # estimate left above the car (a recovering wheel's overshoot lifts it, and it then
+        # falls only with the accelerometer) makes every slip look too large; on ice, where
+        # the targets are ~0.01, 1.5 % too high held the wheels released for seconds
+        est[E_V_REF] = min(est[E_V_REF], v_free)
     else:
         est[E_V_REF] = v_max
         est[E_AX_F] = ax_meas
