@@ -135,20 +135,28 @@ def peak_braking_forces(fz, mu, tp, v):
 
 
 @njit(cache=True)
-def _decel(pv, mu, v, fz_out, slip_out):
+def _steady_wheel_load(pv, i, a):
+    """Load [N] on wheel ``i`` (FL, FR, RL, RR) in a steady stop at deceleration ``a``
+    [m/s^2]: its static share on the grade plus ``m a h / (2 L)`` moved to the front."""
     m = pv[ch.P_M]
-    g = pv[ch.P_G]
     xf = pv[ch.P_XW]
     xr = -pv[ch.P_XW + 2]
     wb = xf + xr
+    dfz = m * a * pv[ch.P_H] / wb / 2.0
+    arm = xr if i < 2 else xf
+    return m * pv[ch.P_G] * pv[ch.P_COS_GRADE] * arm / wb / 2.0 + (dfz if i < 2 else -dfz)
+
+
+@njit(cache=True)
+def _decel(pv, mu, v, fz_out, slip_out):
+    m = pv[ch.P_M]
+    g = pv[ch.P_G]
     tp = pv[ch.P_TYRE:]
     a = 0.8 * g
     for _ in range(50):
-        dfz = m * a * pv[ch.P_H] / wb / 2.0
         total = 0.0
         for i in range(4):
-            arm = xr if i < 2 else xf
-            fz = m * g * pv[ch.P_COS_GRADE] * arm / wb / 2.0 + (dfz if i < 2 else -dfz)
+            fz = _steady_wheel_load(pv, i, a)
             fz_out[i] = fz
             f, k = peak_braking_force(fz, mu[i], tp, v)
             slip_out[i] = k
@@ -208,15 +216,10 @@ def tyre_peak_slip_per_friction(pv, v: float = 20.0, decel_g: float = 0.0) -> np
     to 0.1 the peak slip falls tenfold (0.15 -> 0.015), the ratio rises by a fifth (0.119
     -> 0.140 at 6.5 kN).  The car's deceleration over g times it estimates the peak slip of
     the road the car is on.  Sedan file (LMUV 0.15) at 0.8 g: 0.122 front, 0.123 rear."""
-    m, g = pv[ch.P_M], pv[ch.P_G]
-    xf, xr = pv[ch.P_XW], -pv[ch.P_XW + 2]
-    wb = xf + xr
     tp = pv[ch.P_TYRE:]
     out = np.empty(4)
-    dfz = m * decel_g * g * pv[ch.P_H] / wb / 2.0
     for i in range(4):
-        fz = m * g * pv[ch.P_COS_GRADE] * (xr if i < 2 else xf) / wb / 2.0 \
-            + (dfz if i < 2 else -dfz)
+        fz = _steady_wheel_load(pv, i, decel_g * pv[ch.P_G])
         f, k = peak_braking_force(fz, 1.0, tp, v)
         out[i] = k / (f / fz)
     return out
