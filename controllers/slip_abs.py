@@ -20,7 +20,8 @@ Per ECU cycle and wheel
    wheel's overshoot would otherwise only fall with the accelerometer).  In a turn each
    wheel moves at the car's speed less the yaw rate times its lateral position (the
    yaw-rate sensor and the coded track): the lower bound takes the car speed each wheel
-   implies, and each wheel's slip is taken against its own hub's speed.
+   implies, and each wheel's slip, its rate and the regulator's inversion (step 4) are
+   taken against its own hub's speed.
 2. **Tyre force from the wheel-spin equation** ``I_w domega/dt = F_x R - T_b`` with
    ``T_b = k_b p`` (the corner's pressure sensor and the brake gain the ECU is coded with):
    ``F = (k_b p + I_w domega/dt) / R`` (braking force, positive), both signals through the
@@ -749,8 +750,9 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
             else:
                 row[S_LOW_T] = 0.0
             row[S_LAM_CMD] = row[S_LAM_C] * (1.0 + sp[SP_DITHER] * row[S_DSIGN])
-            # -- slip regulation: the wheel-spin equation inverted (see step 4) --
-            p = _regulate(row, lam, v_div, decel, p_drv, kb, r, iw, sp, dt_ecu)
+            # -- slip regulation: the wheel-spin equation inverted (see step 4), at the
+            # speed of this wheel's hub, the one its slip is taken against --
+            p = _regulate(row, lam, v_hub, decel, p_drv, kb, r, iw, sp, dt_ecu)
         row[S_P_OWN] = p
         if p > cap:
             # held below its own reference: its slip integral waits (no wind-up)

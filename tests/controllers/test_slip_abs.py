@@ -537,3 +537,31 @@ def test_in_a_turn_each_wheel_rolling_free_reads_no_slip_and_the_estimate_is_the
         sa.slip_abs_step(st, omega, np.zeros(4), 0.0, yaw, np.zeros(4), sp, 0.005, out, True)
     assert st[4, sa.E_V_REF] == pytest.approx(v, rel=1e-9)
     assert np.abs(st[:4, sa.S_SLIP]).max() < 1e-9
+
+
+def test_in_a_turn_the_regulator_inverts_each_wheels_spin_equation_at_its_hub_speed():
+    # 22 m/s in a 0.22 rad/s left turn: each hub moves at v - yaw y (the inner wheels
+    # 0.8 % slower), and the slip is taken against it, so the inversion of
+    # test_regulator_inverts_the_wheel_spin_equation must use that speed too: with the
+    # car's centre speed the inner wheels' slip rate came out 0.8 % off w_c (cmd - lambda)
+    r, iw, kb, v, yaw = 0.336, 1.2, 3e-4, 22.0, 0.22
+    y = np.array([0.77, -0.77, 0.755, -0.755])
+    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb), 0.12, y)
+    st = sa.slip_abs_init(sp, 4)
+    st[:4, sa.S_MODE] = 1.0
+    st[:4, sa.S_REACHED] = 1.0                         # past the first climb (step 5)
+    st[:4, sa.S_LAM_C] = 0.10
+    v_hub = v - yaw * y
+    # FL rolls free (it gives the estimate the car's speed), the others slip
+    omega = v_hub * (1.0 - np.array([0.0, 0.08, 0.06, 0.09])) / r
+    p_meas = np.array([40e5, 45e5, 20e5, 22e5])
+    out = np.zeros(4)
+    a = 6.0                                            # the car's deceleration
+    sa.slip_abs_step(st, omega, np.full(4, 150e5), -a, yaw, p_meas, sp, 0.005, out, True)
+    assert st[4, sa.E_V_REF] == pytest.approx(v, rel=1e-12)
+    for i in range(1, 4):
+        lam, force = st[i, sa.S_SLIP], st[i, sa.S_FORCE]
+        assert sp[sa.SP_P_MIN] < out[i] < 150e5            # regulated, not at a bound
+        lam_dot = (r * (kb * out[i] - force * r) / iw - (1.0 - lam) * a) / v_hub[i]
+        assert lam_dot == pytest.approx(sp[sa.SP_W_C] * (st[i, sa.S_LAM_CMD] - lam),
+                                        rel=1e-9)
