@@ -57,7 +57,8 @@ Per ECU cycle and wheel
    ``v dlambda/dt = R (T_b - F R) / I_w - (1 - lambda) a`` (``a`` the car's deceleration),
    so the torque that makes ``dlambda/dt = u`` is
    ``T_b = F R + I_w ((1 - lambda) a + v u) / R`` with
-   ``u = w_c (lambda_cmd - lambda) + w_i int(lambda_cmd - lambda) dt``.  The ``F R`` term
+   ``u = w_c (lambda_cmd - lambda) + w_i int(lambda_cmd - lambda) dt``, the integral
+   running only while the error is within ``slip_integral_band`` of the target.  The ``F R`` term
    (the measured force of step 2) holds the pressure that balances the tyre; the feedback
    moves the slip at the same closed-loop bandwidth at every speed and on every part of
    the curve, before, at and past the peak (where a loop on the pressure alone sees the
@@ -229,7 +230,10 @@ SP_RECLIMB_T = 56        # s
 SP_RELMAX_V = 57         # m/s: RELEASE_MAX acts above this speed (and releases outright)
 SP_YW = 58               # m, coded: wheel's lateral position (left +), + wheel index (4)
 SP_REL_DEEP_T = 62       # s released and still past the threshold: the release goes outright
-N_SLIP_PARAMS = 63
+SP_INT_BAND = 63         # the slip integral runs only while |error| < this x the target (0: always)
+SP_AUTH = 64             # the loop's least authority per unit slip, x the held pressure (0: off)
+SP_W_C_MAX = 65          # 1/s, the bandwidth rises up to this to give it
+N_SLIP_PARAMS = 66
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -277,6 +281,9 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "reclimb_after_ms": (SP_RECLIMB_T, 1e-3, 0.0, 5000.0),
     "release_slip_max_above_kmh": (SP_RELMAX_V, 1.0 / 3.6, 0.0, 400.0),
     "release_outright_after_ms": (SP_REL_DEEP_T, 1e-3, 0.0, 5000.0),
+    "slip_integral_band": (SP_INT_BAND, 1.0, 0.0, 10.0),
+    "slip_authority_per_pressure": (SP_AUTH, 1.0, 0.0, 10.0),
+    "slip_bandwidth_max_rad_per_s": (SP_W_C_MAX, 1.0, 0.1, 200.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -507,9 +514,25 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu):
     whatever the tyre curve's slope, before, at and past its peak, so the loop keeps one
     bandwidth on ice and on dry asphalt.  The integral takes out what the coded brake
     gain, the radius and the filters get wrong; it stops (anti-windup) while the output
-    is at a bound."""
+    is at a bound, and while the error is beyond ``slip_integral_band`` times the target
+    (conditional integration): a wheel running past its peak is the loop's transient, not
+    a bias, and the integral it wound up took ~0.5 s to unwind with the slip held below
+    the target.
+
+    The loop's authority, the pressure it asks beyond the measured one per unit slip error,
+    is ``I_w v w_c / (R k_b)``: it falls with the speed, and at 5 m/s on the front corner it
+    is ~11 bar per unit slip against 55 bar held.  The bandwidth ``w_c`` rises (up to
+    ``slip_bandwidth_max_rad_per_s``) so that the authority is at least
+    ``slip_authority_per_pressure`` times the held pressure: on the linear part of the curve
+    the pressure that moves the slip by a share of itself is that share of the held
+    pressure, and a load change (the rear's in the pitch transient) asks a change in
+    proportion to it too, so the loop answers both alike at every pressure and speed."""
     err = row[S_LAM_CMD] - lam
-    u = sp[SP_W_C] * err + row[S_INT]
+    w_c = sp[SP_W_C]
+    if sp[SP_AUTH] > 0.0:
+        w_c = min(max(w_c, sp[SP_AUTH] * row[S_P_F] * kb * r / (iw * v)),
+                  max(sp[SP_W_C_MAX], w_c))
+    u = w_c * err + row[S_INT]
     t_b = row[S_FORCE] * r + iw * ((1.0 - lam) * decel + v * u) / r
     p_raw = t_b / kb
     past_max = lam > sp[SP_RELEASE_MAX] and v > sp[SP_RELMAX_V]
@@ -536,7 +559,8 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu):
     if p_climb > p:
         # the integral waits while the climb leads (it would wind up against the lag)
         return min(p_climb, p_drv)
-    if (p_raw < p_drv or err < 0.0) and (p_raw > sp[SP_P_MIN] or err > 0.0):
+    if (p_raw < p_drv or err < 0.0) and (p_raw > sp[SP_P_MIN] or err > 0.0) and (
+            sp[SP_INT_BAND] <= 0.0 or abs(err) < sp[SP_INT_BAND] * row[S_LAM_CMD]):
         row[S_INT] += sp[SP_W_I] * err * dt_ecu
     return p
 

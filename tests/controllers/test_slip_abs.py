@@ -97,6 +97,40 @@ def test_regulator_inverts_the_wheel_spin_equation():
         assert lam_dot == pytest.approx(sp[sa.SP_W_C] * (lam_cmd - lam), rel=1e-9, abs=1e-12)
 
 
+@pytest.mark.parametrize("v, w_expect", [(5.0, 30.0), (277.2 / 30.0, 25.0), (25.0, 20.0)])
+def test_regulator_keeps_an_authority_in_proportion_to_the_held_pressure(v, w_expect):
+    # authority I_w v w_c / (R k_b) >= 0.5 x the held pressure: with 55 bar held,
+    # k_b 3e-4 N m/Pa, R 0.336 m, I_w 1.2 kg m^2 the bandwidth that gives it is
+    # 0.5 x 55e5 x 3e-4 x 0.336 / (1.2 v) = 277.2 / (1.2 v) 1/s: 46.2 at 5 m/s (capped at
+    # 30), 25 at 9.24 m/s, and at 25 m/s 9.24, below the 20 the loop keeps anyway
+    r, iw, kb = 0.336, 1.2, 3e-4
+    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    assert sp[sa.SP_AUTH] == 0.5 and sp[sa.SP_W_C] == 20.0 and sp[sa.SP_W_C_MAX] == 30.0
+    force, lam, lam_cmd, a = 5000.0, 0.15, 0.10, 7.0
+    row = np.zeros(sa.N_SLIP_STATE)
+    row[sa.S_FORCE], row[sa.S_LAM_CMD], row[sa.S_LAM_C] = force, lam_cmd, lam_cmd
+    row[sa.S_P_F] = 55e5
+    row[sa.S_REACHED] = 1.0
+    p = sa._regulate(row, lam, v, a, 200e5, kb, r, iw, sp, 0.005)
+    lam_dot = (r * (kb * p - force * r) / iw - (1.0 - lam) * a) / v
+    assert lam_dot == pytest.approx(w_expect * (lam_cmd - lam), rel=1e-9)
+
+
+def test_slip_integral_runs_only_while_the_error_is_inside_its_band():
+    # the band is 0.5 x the target: an error of the target's size (a wheel past its peak)
+    # leaves the integral as it was, an error of a fifth of it adds w_i x error x dt
+    r, iw, kb = 0.336, 1.2, 3e-4
+    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    assert sp[sa.SP_INT_BAND] == 0.5
+    for lam, expect in ((0.20, 0.3), (0.08, 0.3 + sp[sa.SP_W_I] * 0.02 * 0.005)):
+        row = np.zeros(sa.N_SLIP_STATE)
+        row[sa.S_FORCE], row[sa.S_LAM_CMD], row[sa.S_LAM_C] = 3000.0, 0.10, 0.10
+        row[sa.S_P_F], row[sa.S_INT], row[sa.S_REACHED] = 30e5, 0.3, 1.0
+        p = sa._regulate(row, lam, 10.0, 5.0, 200e5, kb, r, iw, sp, 0.005)
+        assert sp[sa.SP_P_MIN] < p < 200e5           # not at a bound
+        assert row[sa.S_INT] == pytest.approx(expect, rel=1e-12, abs=1e-15)
+
+
 @pytest.mark.parametrize("drift", [0.0, 0.02, -0.05])
 def test_peak_search_reads_the_slope_through_a_force_that_drifts_over_the_stop(drift):
     # three halves (upper, lower, upper) of a curve ln F = e ln lambda + c + drift x half:
