@@ -40,8 +40,9 @@ Per ECU cycle and wheel
    after a restart takes the last two halves alone.  The centre moves in log space,
    ``ln lambda_c += gain (e - e_target)``.  The elasticity is scale-free: it needs neither
    the wheel load nor the road friction, and on every Magic-Formula curve tried (two tyre
-   files, mu 0.1-1.0, 3-7 kN) ``e = 0.1`` sits at 98.5-99 % of the peak force, while the
-   peak slip itself moves from 0.015 (ice) to 0.18 (dry).
+   files, mu 0.1-1.0, 3-7 kN) ``e = 0.2`` (``elasticity_target``) sits at 95-97 % of the
+   peak force, while the peak slip itself moves from 0.015 (ice) to 0.18 (dry); the
+   distance from the peak is the loop's margin against the wheel's instability past it.
 3b. **Friction bounds** on the centre (:func:`_friction_bounds`): the peak slip moves with
    the road's friction, the peak slip per unit of friction used much less (the brush
    model's full-sliding slip ``3 mu F_z / C_kappa``; Pacejka, *Tyre and Vehicle Dynamics*,

@@ -163,8 +163,11 @@ def test_peak_search_reads_the_slope_through_a_force_that_drifts_over_the_stop(d
 def test_peak_search_moves_up_where_the_slip_cannot_follow_the_dither_but_the_force_rose():
     # two halves whose slips differ by a fifth of the dither: no slope is read from them;
     # with the force higher in the upper half (a stiff stable side) the centre moves up as
-    # on an elasticity of stiff_elasticity, with it lower (past the peak) it stays
+    # on an elasticity of stiff_elasticity, with it lower (past the peak) it stays.  The
+    # shipped file has the rule off (0, slip_abs.yaml); 0.3 here turns it on
     sp = sa.load_slip_abs_params()
+    assert sp[sa.SP_STIFF_E] == 0.0
+    sp[sa.SP_STIFF_E] = 0.3
     lam_c, d = 0.08, sp[sa.SP_DITHER]
     row = np.zeros(sa.N_SLIP_STATE)
     row[sa.S_LAM_C] = lam_c
@@ -186,23 +189,23 @@ def test_stiff_tyre_at_speed_the_search_leaves_its_start_and_finds_the_peak(tmp_
     # the SUV tyre (a file the ECU was not tuned on, peak slip 0.16) on dry from 100 km/h:
     # the regulator moved the slip 0.001 for a 0.012 dither and the search stayed at its
     # initial 0.08 (utilisation 0.894); stiff_elasticity lets it climb where the force
-    # shows a slope (0.909)
+    # shows a slope (0.909).  Since elasticity_target is 0.2 the shipped file has the rule
+    # off (0.2 moved nothing); turned on at 0.3 it still climbs: 0.906 against 0.890
     # (both without the friction floor, step 3b, which since lifts the centre from below
     # and hides the search's own climb: 0.978 with the floor and the rule)
     tyre, car = suv_car
     text = sa.SLIP_ABS_FILE.read_text().replace("friction_floor_factor: 0.8",
                                                  "friction_floor_factor: 0.0")
-    assert "friction_floor_factor: 0.0" in text
+    assert "friction_floor_factor: 0.0" in text and "stiff_elasticity: 0.0" in text
     on = tmp_path / "no_floor.yaml"
-    on.write_text(text)
+    on.write_text(text.replace("stiff_elasticity: 0.0", "stiff_elasticity: 0.3"))
     sc = dataclasses.replace(_scenario(100, 1.0), tyre_file=tyre, vehicle=car,
                              abs_params=str(on))
     u_on, res = _utilisation(sc)
     off = tmp_path / "no_stiff.yaml"
-    off.write_text(text.replace("stiff_elasticity: 0.2", "stiff_elasticity: 0.0"))
-    assert "stiff_elasticity: 0.0" in off.read_text()
+    off.write_text(text)
     u_off, res_off = _utilisation(dataclasses.replace(sc, abs_params=str(off)))
-    assert u_on >= 0.90 and u_off < 0.90                 # measured 0.909 and 0.894
+    assert u_on >= 0.90 and u_off < 0.90                 # measured 0.906 and 0.890
     # the rear wheels' target leaves its start toward the peak (0.12 against 0.06 after
     # 1.5 s); the fronts, at 8 kN, still hold near 0.08 (README: not met)
     late = res.trace["t_s"] > 1.5
