@@ -89,11 +89,10 @@ def test_regulator_inverts_the_wheel_spin_equation():
     for force, lam, lam_cmd, v, a in ((6000.0, 0.05, 0.12, 25.0, 9.0),
                                       (600.0, 0.06, 0.015, 8.0, 1.0),
                                       (3000.0, 0.10, 0.10, 15.0, 5.0)):
-        row = np.zeros(sa.N_SLIP_STATE)
-        row[sa.S_FORCE], row[sa.S_LAM_CMD], row[sa.S_LAM_C] = force, lam_cmd, lam_cmd
-        row[sa.S_REACHED] = 1.0          # past the first climb (step 5)
+        row = _regulated_row(sp, lam_cmd, lam_cmd)
+        row[sa.S_REACHED], row[sa.S_FORCE] = 1.0, force     # past the first climb (step 5)
         p = sa._regulate(row, lam, v, a, 200e5, kb, r, iw, sp, 0.005)
-        lam_dot = (r * (kb * p - force * r) / iw - (1.0 - lam) * a) / v
+        lam_dot = _slip_rate(p, force, lam, v, a, r, iw, kb)
         assert lam_dot == pytest.approx(sp[sa.SP_W_C] * (lam_cmd - lam), rel=1e-9, abs=1e-12)
 
 
@@ -107,12 +106,10 @@ def test_regulator_keeps_an_authority_in_proportion_to_the_held_pressure(v, w_ex
     sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
     assert sp[sa.SP_AUTH] == 0.5 and sp[sa.SP_W_C] == 20.0 and sp[sa.SP_W_C_MAX] == 30.0
     force, lam, lam_cmd, a = 5000.0, 0.15, 0.10, 7.0
-    row = np.zeros(sa.N_SLIP_STATE)
-    row[sa.S_FORCE], row[sa.S_LAM_CMD], row[sa.S_LAM_C] = force, lam_cmd, lam_cmd
-    row[sa.S_P_F] = 55e5
-    row[sa.S_REACHED] = 1.0
+    row = _regulated_row(sp, lam_cmd, lam_cmd)
+    row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, force, 55e5
     p = sa._regulate(row, lam, v, a, 200e5, kb, r, iw, sp, 0.005)
-    lam_dot = (r * (kb * p - force * r) / iw - (1.0 - lam) * a) / v
+    lam_dot = _slip_rate(p, force, lam, v, a, r, iw, kb)
     assert lam_dot == pytest.approx(w_expect * (lam_cmd - lam), rel=1e-9)
 
 
@@ -123,9 +120,9 @@ def test_slip_integral_runs_only_while_the_error_is_inside_its_band():
     sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
     assert sp[sa.SP_INT_BAND] == 0.5
     for lam, expect in ((0.20, 0.3), (0.08, 0.3 + sp[sa.SP_W_I] * 0.02 * 0.005)):
-        row = np.zeros(sa.N_SLIP_STATE)
-        row[sa.S_FORCE], row[sa.S_LAM_CMD], row[sa.S_LAM_C] = 3000.0, 0.10, 0.10
-        row[sa.S_P_F], row[sa.S_INT], row[sa.S_REACHED] = 30e5, 0.3, 1.0
+        row = _regulated_row(sp, 0.10, 0.10)
+        row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, 3000.0, 30e5
+        row[sa.S_INT] = 0.3
         p = sa._regulate(row, lam, 10.0, 5.0, 200e5, kb, r, iw, sp, 0.005)
         assert sp[sa.SP_P_MIN] < p < 200e5           # not at a bound
         assert row[sa.S_INT] == pytest.approx(expect, rel=1e-12, abs=1e-15)
@@ -395,12 +392,20 @@ def test_coded_peak_slip_per_friction_is_the_curves_and_hardly_moves_with_the_ro
         1 / 1.8, rel=0.1)
 
 
-def _regulated_row(sp, lam_c):
+def _regulated_row(sp, lam_c, lam_cmd=None):
+    """A regulated wheel's row with its centre at ``lam_c`` and its target at ``lam_cmd``
+    (default: the upper dither, ``lam_c (1 + d)``)."""
     st = sa.slip_abs_init(sp, 4)
     row = st[0]
     row[sa.S_MODE], row[sa.S_LAM_C] = 1.0, lam_c
-    row[sa.S_LAM_CMD] = lam_c * (1 + sp[sa.SP_DITHER])
+    row[sa.S_LAM_CMD] = lam_c * (1 + sp[sa.SP_DITHER]) if lam_cmd is None else lam_cmd
     return row
+
+
+def _slip_rate(p, force, lam, v, a, r, iw, kb):
+    """dlambda/dt of a wheel braked at pressure ``p`` against the tyre force ``force``:
+    I_w domega/dt = F R - T_b with lambda = 1 - omega R / v, by hand."""
+    return (r * (kb * p - force * r) / iw - (1.0 - lam) * a) / v
 
 
 def test_friction_cap_waits_for_the_deceleration_then_caps_the_centre():
@@ -599,6 +604,6 @@ def test_in_a_turn_the_regulator_inverts_each_wheels_spin_equation_at_its_hub_sp
     for i in range(1, 4):
         lam, force = st[i, sa.S_SLIP], st[i, sa.S_FORCE]
         assert sp[sa.SP_P_MIN] < out[i] < 150e5            # regulated, not at a bound
-        lam_dot = (r * (kb * out[i] - force * r) / iw - (1.0 - lam) * a) / v_hub[i]
+        lam_dot = _slip_rate(out[i], force, lam, v_hub[i], a, r, iw, kb)
         assert lam_dot == pytest.approx(sp[sa.SP_W_C] * (st[i, sa.S_LAM_CMD] - lam),
                                         rel=1e-9)
