@@ -234,3 +234,40 @@ def test_k_test_applies_the_pedal_in_0_3_s_so_k_is_the_road_not_the_step(tmp_pat
     locked_14, z_14 = run(14.0, 0.0)
     assert locked_step and not locked_ramp and not locked_14
     assert z_ramp > 1.05 * z_14
+
+
+@pytest.mark.parametrize("surface", ["high", "low"])
+def test_slip_abs_z_al_holds_wherever_the_stop_starts(surface):
+    # App. 2 1.2's z_AL = 0.849 / t(45 -> 15 km/h) with the slip-control ECU, the
+    # catalogue's zal file (from 55 km/h) started at 52, 55 and 58 km/h: so the ABS cycle
+    # meets the 45 km/h mark at other phases. Each z_AL is within 5 % of the tyre-limited
+    # ideal's over the same band (every wheel at its own peak, vehicle/ideal_stop.py: the
+    # road's physics, not the ECU), and the three within 2 % of each other. Measured
+    # 2026-12-12: 0.975-0.977 of the ideal on the high surface, 0.991-0.999 on the low.
+    # The threshold ECU fails both on the high surface (0.918 / 0.804 / 0.922: whether its
+    # first application's -a trips before the front wheel runs past its peak), which is
+    # why its epsilon of 0.84 is one draw of 0.83-0.99 over 52-60 km/h (README)
+    import yaml
+
+    from scenarios import scenario_from_dict, simulate
+    from vehicle.ideal_stop import tyre_limited_deceleration
+
+    src = cat.CATALOGUE_DIR / f"zal_{surface}.yaml"
+    kmh = 1 / 3.6
+    band = np.linspace(15 * kmh, 45 * kmh, 61)
+    share = []
+    for v0_kmh in (52.0, 55.0, 58.0):
+        d = yaml.safe_load(src.read_text())
+        d["abs"]["type"] = "slip"
+        d["initial_speed_kmh"] = v0_kmh
+        res = simulate(scenario_from_dict(d, source=src))
+        tr = res.trace
+        z_al = cat.braking_rate_45_15(cat.crossing_time(tr["t_s"], tr["vx_mps"], 45 * kmh,
+                                                        15 * kmh))
+        mu = d["road"]["segments"][0]["mu_left"]
+        a = np.array([tyre_limited_deceleration(res.prepared["pv"], [mu] * 4, float(v))
+                      for v in band])
+        z_ideal = cat.braking_rate_45_15(np.trapezoid(1.0 / a, band))
+        share.append(z_al / z_ideal)
+    assert min(share) >= 0.95, share
+    assert max(share) / min(share) - 1.0 <= 0.02, share
