@@ -65,6 +65,15 @@ CASES = [
     ("suv_dry_160", 160, 1.0, SUV, 0.3),
     ("suv_relax1_dry_100", 100, 1.0, SUV, 1.0),
     ("suv_relax1_snow_80", 80, 0.3, SUV, 1.0),
+    # low friction at speeds between the catalogue's (30 / 50 / 80 km/h): on 2026-12-12 the
+    # slip ECU, tuned on those, had ice 22 / 25 / 35 km/h at 0.82 / 0.81 / 0.80 and the SUV
+    # tyre on ice from 30 km/h at 0.71 (README, "Low friction between the catalogue's speeds")
+    ("ice_22", 22, 0.1, "sedan_pac2002", 0.3),
+    ("ice_25", 25, 0.1, "sedan_pac2002", 0.3),
+    ("ice_35", 35, 0.1, "sedan_pac2002", 0.3),
+    ("suv_ice_30", 30, 0.1, SUV, 0.3),
+    ("suv_ice_40", 40, 0.1, SUV, 0.3),
+    ("suv_snow_40", 40, 0.3, SUV, 0.3),
 ]
 QUICK = ("dry_100", "wet_100", "snow_80", "ice_50", "relax1_dry_100", "suv_dry_100")
 

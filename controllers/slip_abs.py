@@ -77,7 +77,10 @@ Per ECU cycle and wheel
    climb the linear part as slowly as at the first application).
    A slip beyond ``release_factor`` times the target, or above
    ``release_slip_max_above_kmh`` beyond ``release_slip_max`` whatever the target, releases
-   the wheel.
+   the wheel.  Below ``release_slow_slip_below_m_per_s`` a wheel that has run past its peak
+   before is released on the slow slip instead (the climb's low-pass): there the carcass's
+   ringing swings the kinematic slip by more than the whole target on ice, and releases on
+   its crests kept the ringing going.
    Below ``switch_off_speed`` the driver demand passes (slip is
    ill-defined near standstill).
 
@@ -234,7 +237,8 @@ SP_REL_DEEP_T = 62       # s released and still past the threshold: the release 
 SP_INT_BAND = 63         # the slip integral runs only while |error| < this x the target (0: always)
 SP_AUTH = 64             # the loop's least authority per unit slip, x the held pressure (0: off)
 SP_W_C_MAX = 65          # 1/s, the bandwidth rises up to this to give it
-N_SLIP_PARAMS = 66
+SP_REL_SLOW_V = 66       # m/s, below: a wheel past its peak before releases on the slow slip
+N_SLIP_PARAMS = 67
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -285,6 +289,7 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "slip_integral_band": (SP_INT_BAND, 1.0, 0.0, 10.0),
     "slip_authority_per_pressure": (SP_AUTH, 1.0, 0.0, 10.0),
     "slip_bandwidth_max_rad_per_s": (SP_W_C_MAX, 1.0, 0.1, 200.0),
+    "release_slow_slip_below_m_per_s": (SP_REL_SLOW_V, 1.0, 0.0, 50.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -537,7 +542,16 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu):
     t_b = row[S_FORCE] * r + iw * ((1.0 - lam) * decel + v * u) / r
     p_raw = t_b / kb
     past_max = lam > sp[SP_RELEASE_MAX] and v > sp[SP_RELMAX_V]
-    if lam > sp[SP_RELEASE] * row[S_LAM_CMD] or past_max:
+    # at low speed the release reads the slow slip (climb_end_filter_ms): below ~15 km/h
+    # the wheel rings on its tyre carcass at ~30 Hz by +-0.1 of kinematic slip (SUV tyre on
+    # ice at 3 m/s, the targets ~0.006), every crest passed release_factor x target, and each
+    # release to p_min excited the ringing again, a limit cycle that braked at 0.2-0.6 m/s^2
+    # for 3.7 s.  Not at a wheel's first lock (no peak found yet): a stop that starts slow
+    # still releases at once
+    lam_rel = lam
+    if v < sp[SP_REL_SLOW_V] and row[S_LAM_PAST] < sp[SP_LAM_MAX]:
+        lam_rel = row[S_LAM_SLOW]
+    if lam_rel > sp[SP_RELEASE] * row[S_LAM_CMD] or past_max:
         # far past the target the wheel is locking: dump to the floor, outright (a
         # reference of 0, which the corner dumps at its fastest: controllers/pid.py) while
         # the corner holds a high pressure and the car is fast (slip_abs.yaml).  The wheel

@@ -607,3 +607,28 @@ def test_in_a_turn_the_regulator_inverts_each_wheels_spin_equation_at_its_hub_sp
         lam_dot = _slip_rate(out[i], force, lam, v_hub[i], a, r, iw, kb)
         assert lam_dot == pytest.approx(sp[sa.SP_W_C] * (st[i, sa.S_LAM_CMD] - lam),
                                         rel=1e-9)
+
+
+def test_at_low_speed_a_ringing_crest_does_not_release_a_wheel_past_its_peak_before():
+    # release_slow_slip_below_m_per_s: below it a wheel that has run past its peak before
+    # is released on the slow slip (the climb's 50 ms low-pass), not on a crest of the
+    # carcass ringing; at its first lock, or above the speed, the regulator's slip releases
+    r, iw, kb = 0.336, 1.2, 3e-4
+    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    v_slow = sp[sa.SP_REL_SLOW_V]
+    assert v_slow == pytest.approx(4.0)
+    lam_c = 0.01
+    for v, past_before, released in ((0.75 * v_slow, True, False),    # a crest: held
+                                     (0.75 * v_slow, False, True),    # first lock
+                                     (1.25 * v_slow, True, True)):    # above the speed
+        row = _regulated_row(sp, lam_c)
+        row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, 500.0, 6e5
+        row[sa.S_LAM_SLOW] = row[sa.S_LAM_CMD]           # the slow slip sits on the target
+        if past_before:
+            row[sa.S_LAM_PAST] = lam_c
+        crest = 1.5 * sp[sa.SP_RELEASE] * row[sa.S_LAM_CMD]
+        p = sa._regulate(row, crest, v, 1.0, 150e5, kb, r, iw, sp, 0.005)
+        # released: the floor (6 bar is below the outright release's 15 bar); held: the
+        # inversion's pressure, the tyre's 500 N x R less the feedback on the crest
+        assert (p == sp[sa.SP_P_MIN]) == released, (v, past_before, p)
+        assert (row[sa.S_REL_T] > 0.0) == released
