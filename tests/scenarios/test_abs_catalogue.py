@@ -248,6 +248,7 @@ def test_slip_abs_z_al_holds_wherever_the_stop_starts(surface):
     # first application's -a trips before the front wheel runs past its peak), which is
     # why its epsilon of 0.84 is one draw of 0.83-0.99 over 52-60 km/h (README)
     import yaml
+    from scipy.integrate import trapezoid
 
     from scenarios import scenario_from_dict, simulate
     from vehicle.ideal_stop import tyre_limited_deceleration
@@ -267,7 +268,7 @@ def test_slip_abs_z_al_holds_wherever_the_stop_starts(surface):
         mu = d["road"]["segments"][0]["mu_left"]
         a = np.array([tyre_limited_deceleration(res.prepared["pv"], [mu] * 4, float(v))
                       for v in band])
-        z_ideal = cat.braking_rate_45_15(np.trapezoid(1.0 / a, band))
+        z_ideal = cat.braking_rate_45_15(trapezoid(1.0 / a, band))
         share.append(z_al / z_ideal)
     assert min(share) >= 0.95, share
     assert max(share) / min(share) - 1.0 <= 0.02, share
