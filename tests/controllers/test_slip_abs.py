@@ -84,13 +84,11 @@ def test_regulator_inverts_the_wheel_spin_equation():
     # dlambda/dt = (R (T_b - F R) / I_w - (1 - lambda) a) / v: the torque the regulator
     # asks makes that rate w_c (lambda_cmd - lambda), whatever the force (before, at and
     # past the peak of the curve)
-    r, iw, kb = 0.336, 1.2, 3e-4
-    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    sp, r, iw, kb = _coded_wheel()
     for force, lam, lam_cmd, v, a in ((6000.0, 0.05, 0.12, 25.0, 9.0),
                                       (600.0, 0.06, 0.015, 8.0, 1.0),
                                       (3000.0, 0.10, 0.10, 15.0, 5.0)):
-        row = _regulated_row(sp, lam_cmd, lam_cmd)
-        row[sa.S_REACHED], row[sa.S_FORCE] = 1.0, force     # past the first climb (step 5)
+        row = _regulated_row(sp, lam_cmd, lam_cmd, force=force)  # past the climb (step 5)
         p = sa._regulate(row, lam, v, a, 200e5, kb, r, iw, sp, 0.005)
         lam_dot = _slip_rate(p, force, lam, v, a, r, iw, kb)
         assert lam_dot == pytest.approx(sp[sa.SP_W_C] * (lam_cmd - lam), rel=1e-9, abs=1e-12)
@@ -102,12 +100,10 @@ def test_regulator_keeps_an_authority_in_proportion_to_the_held_pressure(v, w_ex
     # k_b 3e-4 N m/Pa, R 0.336 m, I_w 1.2 kg m^2 the bandwidth that gives it is
     # 0.5 x 55e5 x 3e-4 x 0.336 / (1.2 v) = 277.2 / (1.2 v) 1/s: 46.2 at 5 m/s (capped at
     # 30), 25 at 9.24 m/s, and at 25 m/s 9.24, below the 20 the loop keeps anyway
-    r, iw, kb = 0.336, 1.2, 3e-4
-    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    sp, r, iw, kb = _coded_wheel()
     assert sp[sa.SP_AUTH] == 0.5 and sp[sa.SP_W_C] == 20.0 and sp[sa.SP_W_C_MAX] == 30.0
     force, lam, lam_cmd, a = 5000.0, 0.15, 0.10, 7.0
-    row = _regulated_row(sp, lam_cmd, lam_cmd)
-    row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, force, 55e5
+    row = _regulated_row(sp, lam_cmd, lam_cmd, force=force, p_f=55e5)
     p = sa._regulate(row, lam, v, a, 200e5, kb, r, iw, sp, 0.005)
     lam_dot = _slip_rate(p, force, lam, v, a, r, iw, kb)
     assert lam_dot == pytest.approx(w_expect * (lam_cmd - lam), rel=1e-9)
@@ -116,12 +112,10 @@ def test_regulator_keeps_an_authority_in_proportion_to_the_held_pressure(v, w_ex
 def test_slip_integral_runs_only_while_the_error_is_inside_its_band():
     # the band is 0.5 x the target: an error of the target's size (a wheel past its peak)
     # leaves the integral as it was, an error of a fifth of it adds w_i x error x dt
-    r, iw, kb = 0.336, 1.2, 3e-4
-    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    sp, r, iw, kb = _coded_wheel()
     assert sp[sa.SP_INT_BAND] == 0.5
     for lam, expect in ((0.20, 0.3), (0.08, 0.3 + sp[sa.SP_W_I] * 0.02 * 0.005)):
-        row = _regulated_row(sp, 0.10, 0.10)
-        row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, 3000.0, 30e5
+        row = _regulated_row(sp, 0.10, 0.10, force=3000.0, p_f=30e5)
         row[sa.S_INT] = 0.3
         p = sa._regulate(row, lam, 10.0, 5.0, 200e5, kb, r, iw, sp, 0.005)
         assert sp[sa.SP_P_MIN] < p < 200e5           # not at a bound
@@ -392,13 +386,23 @@ def test_coded_peak_slip_per_friction_is_the_curves_and_hardly_moves_with_the_ro
         1 / 1.8, rel=0.1)
 
 
-def _regulated_row(sp, lam_c, lam_cmd=None):
+def _coded_wheel():
+    """The shipped slip_abs.yaml coded for four like corners, and the corner: rolling radius
+    ``r`` [m], wheel inertia ``iw`` [kg m^2], brake gain ``kb`` [N m/Pa]."""
+    r, iw, kb = 0.336, 1.2, 3e-4
+    return sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb)), r, iw, kb
+
+
+def _regulated_row(sp, lam_c, lam_cmd=None, force=None, p_f=0.0):
     """A regulated wheel's row with its centre at ``lam_c`` and its target at ``lam_cmd``
-    (default: the upper dither, ``lam_c (1 + d)``)."""
+    (default: the upper dither, ``lam_c (1 + d)``).  With ``force`` [N] the wheel is past
+    its first climb (step 5), holding that tyre force at the filtered pressure ``p_f`` [Pa]."""
     st = sa.slip_abs_init(sp, 4)
     row = st[0]
     row[sa.S_MODE], row[sa.S_LAM_C] = 1.0, lam_c
     row[sa.S_LAM_CMD] = lam_c * (1 + sp[sa.SP_DITHER]) if lam_cmd is None else lam_cmd
+    if force is not None:
+        row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, force, p_f
     return row
 
 
@@ -454,12 +458,10 @@ def test_friction_floor_lifts_the_centre_but_never_past_a_peak_it_found():
 
 
 def test_above_50_kmh_a_slip_past_0_3_releases_outright_and_marks_the_centre():
-    r, iw, kb = 0.336, 1.2, 3e-4
-    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    sp, r, iw, kb = _coded_wheel()
     assert sp[sa.SP_RELEASE_MAX] == pytest.approx(0.3)
     for v, released in ((20.0, True), (10.0, False)):       # 72 and 36 km/h
-        row = _regulated_row(sp, 0.09)
-        row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, 3000.0, 60e5
+        row = _regulated_row(sp, 0.09, force=3000.0, p_f=60e5)
         # 0.35 is below release_factor x target (0.52) but beyond release_slip_max
         p = sa._regulate(row, 0.35, v, 8.0, 150e5, kb, r, iw, sp, 0.005)
         if released:
@@ -540,14 +542,12 @@ def test_free_rolling_rule_ignores_a_locked_wheel():
 
 
 def test_a_wheel_that_does_not_spin_up_at_p_min_is_released_outright():
-    r, iw, kb = 0.336, 1.2, 3e-4
-    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    sp, r, iw, kb = _coded_wheel()
     t_deep = sp[sa.SP_REL_DEEP_T]
     for acc, t_past, expect in ((-2.0, t_deep + 0.01, 0.0),          # stuck: pads off
                                 (-2.0, t_deep - 0.01, sp[sa.SP_P_MIN]),  # not yet
                                 (40.0, t_deep + 0.01, sp[sa.SP_P_MIN])):  # spinning up
-        row = _regulated_row(sp, 0.01)
-        row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, 80.0, 0.6e5
+        row = _regulated_row(sp, 0.01, force=80.0, p_f=0.6e5)
         row[sa.S_ACC], row[sa.S_REL_T] = acc, t_past - 0.005
         # 36 km/h: below the outright release's 15 bar, a slip of 0.9 past 5 x 0.0115
         assert sa._regulate(row, 0.9, 10.0, 0.2, 150e5, kb, r, iw, sp, 0.005) == expect
@@ -613,16 +613,14 @@ def test_at_low_speed_a_ringing_crest_does_not_release_a_wheel_past_its_peak_bef
     # release_slow_slip_below_m_per_s: below it a wheel that has run past its peak before
     # is released on the slow slip (the climb's 50 ms low-pass), not on a crest of the
     # carcass ringing; at its first lock, or above the speed, the regulator's slip releases
-    r, iw, kb = 0.336, 1.2, 3e-4
-    sp = sa.code_vehicle(sa.load_slip_abs_params(), r, iw, np.full(4, kb))
+    sp, r, iw, kb = _coded_wheel()
     v_slow = sp[sa.SP_REL_SLOW_V]
     assert v_slow == pytest.approx(4.0)
     lam_c = 0.01
     for v, past_before, released in ((0.75 * v_slow, True, False),    # a crest: held
                                      (0.75 * v_slow, False, True),    # first lock
                                      (1.25 * v_slow, True, True)):    # above the speed
-        row = _regulated_row(sp, lam_c)
-        row[sa.S_REACHED], row[sa.S_FORCE], row[sa.S_P_F] = 1.0, 500.0, 6e5
+        row = _regulated_row(sp, lam_c, force=500.0, p_f=6e5)
         row[sa.S_LAM_SLOW] = row[sa.S_LAM_CMD]           # the slow slip sits on the target
         if past_before:
             row[sa.S_LAM_PAST] = lam_c
