@@ -7,6 +7,16 @@ reported from the driver's demand (R13) and against the ideal distance.
 
     .venv/bin/python bench/slip_abs_catalogue.py [--abs slip|threshold|both] [--quick]
                                                  [--jobs N] [--json FILE]
+    .venv/bin/python bench/slip_abs_catalogue.py --grid [--speeds KMH ...] [--jobs N]
+
+``--grid`` runs the same stops over a grid instead of the case list: four roads (dry 1.0,
+wet 0.7, snow 0.3, ice 0.1) x three tyres (the Sedan file the ECUs are coded for, the SUV
+file, and the Sedan file at LKX 1.8, whose peak lies at slip 0.075 on dry against 0.13) x
+speeds 16-60 km/h in 4 km/h steps and 80-160 km/h.  It prints, per tyre and road, the
+mean and worst utilisation, how many stops fall short of issue 11's targets (0.95 on dry
+and wet, 0.90 on snow and ice; a stop that does not reach 10 % of v0 within the run counts
+as short) and how many lock a wheel longer than 0.15 s above 15 km/h, then the map of
+every stop.  A change is judged on the grid, not on the points it was tuned at.
 
 The base scenario is ``scenarios/emergency_130.yaml`` (relaxation_scale 0.3, 150 bar
 demand, rear share 0.45) on the ABS test catalogue's road (``scenarios/catalogue/``): the
@@ -77,6 +87,63 @@ CASES = [
 ]
 QUICK = ("dry_100", "wet_100", "snow_80", "ice_50", "relax1_dry_100", "suv_dry_100")
 
+# --grid: road -> (friction, issue 11's utilisation target for the slip ECU)
+GRID_ROADS = {"dry": (1.0, 0.95), "wet": (0.7, 0.95), "snow": (0.3, 0.90), "ice": (0.1, 0.90)}
+GRID_SPEEDS = (*range(16, 61, 4), 80, 100, 130, 160)
+GRID_TYRES = ("sedan", "suv", "lkx1.8")
+
+
+def _sedan_lkx(lkx):
+    """The Sedan .tir with its slip-stiffness scaling LKX set: a stiffer tyre, whose peak
+    lies at a lower slip than the ECUs' coding says (0.075 on dry at LKX 1.8, against 0.13),
+    written to the temporary directory."""
+    from vehicle.parameters import TYRE_SETS
+    text = Path(TYRE_SETS["sedan_pac2002"][1]).read_text()
+    lines = [x for x in text.splitlines() if x.split("=")[0].strip() == "LKX"]
+    if len(lines) != 1:
+        raise SystemExit("bench: the Sedan .tir must hold exactly one LKX line")
+    out = Path(tempfile.gettempdir()) / f"dehb_sedan_lkx_{lkx:g}.tir"
+    tmp = out.with_suffix(f".{os.getpid()}.tmp")    # same text from every process: one file
+    tmp.write_text(text.replace(lines[0], f"LKX = {lkx:g}"))
+    tmp.replace(out)
+    return str(out)
+
+
+def grid_cases(speeds=GRID_SPEEDS):
+    """(name, km/h, mu, tyre file, relaxation scale) over the grid's roads x tyres x speeds."""
+    files = {"sedan": "sedan_pac2002", "suv": SUV, "lkx1.8": _sedan_lkx(1.8)}
+    return [(f"{ty}_{road}_{k:g}", k, mu, files[ty], 0.3)
+            for road, (mu, _) in GRID_ROADS.items() for ty in GRID_TYRES for k in speeds]
+
+
+def grid_report(rows, speeds):
+    """Markdown: per ABS, tyre and road the mean and worst utilisation, the stops short of
+    the target and the locks; then the map of every stop."""
+    import math
+    lines = ["| ABS | tyre | road | mean | worst (km/h) | short of target | "
+             "locks > 0.15 s |", "|---|---|---|---|---|---|---|"]
+    grid = []
+    for abs_type in dict.fromkeys(r["abs"] for r in rows):
+        for road, (_, target) in GRID_ROADS.items():
+            for ty in GRID_TYRES:
+                rr = [r for r in rows if r["abs"] == abs_type
+                      and r["case"].startswith(f"{ty}_{road}_")]
+                if not rr:
+                    continue
+                u = [0.0 if math.isnan(r["utilisation"]) else r["utilisation"] for r in rr]
+                worst = min(range(len(u)), key=u.__getitem__)
+                short = sum(x < target for x in u)
+                locks = sum(r["longest_lock_s"] > 0.15 for r in rr)
+                lines.append(f"| {abs_type} | {ty} | {road} | {sum(u) / len(u):.3f} | "
+                             f"{u[worst]:.3f} ({rr[worst]['v0_kmh']:g}) | {short}/{len(u)} "
+                             f"(< {target:g}) | {locks} |")
+                grid.append(f"| {abs_type} | {ty} | {road} | " + " | ".join(
+                    "n/a" if math.isnan(r["utilisation"]) else f"{r['utilisation']:.2f}"
+                    for r in rr) + " |")
+    head = "| ABS | tyre | road | " + " | ".join(f"{k:g}" for k in speeds) + " |"
+    sep = "|---|---|---|" + "---|" * len(speeds)
+    return "\n".join(lines + ["", "Utilisation by initial speed (km/h):", "", head, sep] + grid)
+
 
 def _vehicle_for(tyre):
     """The car on a tyre: bev_midsize as it is on its own Sedan tyre; on another tyre file
@@ -142,15 +209,28 @@ def main(argv=None):
     ap.add_argument("--only", nargs="*")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--json")
+    ap.add_argument("--grid", action="store_true",
+                    help="roads x tyres x speeds instead of the case list (module docstring)")
+    ap.add_argument("--speeds", nargs="*", type=float, help="--grid's speeds, km/h")
     a = ap.parse_args(argv)
     types = ("threshold", "slip") if a.abs == "both" else (a.abs,)
-    cases = [c for c in CASES if (not a.quick or c[0] in QUICK) and (not a.only or c[0] in a.only)]
+    if a.grid:
+        speeds = tuple(a.speeds) if a.speeds else GRID_SPEEDS
+        cases = grid_cases(speeds)
+    else:
+        cases = [c for c in CASES
+                 if (not a.quick or c[0] in QUICK) and (not a.only or c[0] in a.only)]
     jobs = [(*c, t) for c in cases for t in types]
     if a.jobs > 1:
         with ProcessPoolExecutor(a.jobs) as ex:
             rows = list(ex.map(run_case, jobs))
     else:
         rows = [run_case(j) for j in jobs]
+    if a.json:
+        Path(a.json).write_text(json.dumps(rows, indent=1))
+    if a.grid:
+        print(grid_report(rows, speeds))
+        return
     print("| case | ABS | MFDD m/s^2 | ideal MFDD | utilisation | SD m | SD from contact | "
           "ideal SD | longest lock s |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -158,8 +238,6 @@ def main(argv=None):
         print(f"| {r['case']} | {r['abs']} | {r['mfdd']:.2f} | {r['mfdd_ideal']:.2f} | "
               f"{r['utilisation']:.3f} | {r['sd_m']:.1f} | {r['sd_from_contact_m']:.1f} | "
               f"{r['sd_ideal_m']:.1f} | {r['longest_lock_s']:.2f} |")
-    if a.json:
-        Path(a.json).write_text(json.dumps(rows, indent=1))
 
 
 if __name__ == "__main__":
