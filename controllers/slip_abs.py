@@ -238,7 +238,8 @@ SP_INT_BAND = 63         # the slip integral runs only while |error| < this x th
 SP_AUTH = 64             # the loop's least authority per unit slip, x the held pressure (0: off)
 SP_W_C_MAX = 65          # 1/s, the bandwidth rises up to this to give it
 SP_REL_SLOW_V = 66       # m/s, below: a wheel past its peak before releases on the slow slip
-N_SLIP_PARAMS = 67
+SP_INIT_PEAK = 67        # the start is at most this x the coded peak slip per friction (0: off)
+N_SLIP_PARAMS = 68
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -290,6 +291,7 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "slip_authority_per_pressure": (SP_AUTH, 1.0, 0.0, 10.0),
     "slip_bandwidth_max_rad_per_s": (SP_W_C_MAX, 1.0, 0.1, 200.0),
     "release_slow_slip_below_m_per_s": (SP_REL_SLOW_V, 1.0, 0.0, 50.0),
+    "slip_target_initial_peak_fraction": (SP_INIT_PEAK, 1.0, 0.0, 2.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -381,11 +383,20 @@ def code_vehicle(sp: np.ndarray, wheel_radius: float, wheel_inertia: float,
 
 @njit(cache=True)
 def slip_abs_init(sp, n_wheels):
-    """A fresh ECU state (every wheel in the first application, targets at the start)."""
+    """A fresh ECU state (every wheel in the first application, targets at the start).
+
+    The search starts at ``slip_target_initial``, or lower on a tyre whose coded peak slip
+    per friction is low: at most ``slip_target_initial_peak_fraction`` times it, the share
+    of its own dry peak the start is on the fitted Sedan file (0.08 of 0.122).  A start
+    above a stiff tyre's peak (0.075 on dry for the Sedan file at LKX 1.8) sent the first
+    climb past it, and below 60 km/h the stop never recovered from the dives."""
     st = np.zeros((n_wheels + 1, N_SLIP_STATE))
     for i in range(n_wheels):
-        st[i, S_LAM_C] = sp[SP_LAM_INIT]
-        st[i, S_LAM_CMD] = sp[SP_LAM_INIT]
+        lam0 = sp[SP_LAM_INIT]
+        if sp[SP_INIT_PEAK] > 0.0 and sp[SP_KMU + i] > 0.0:
+            lam0 = max(min(lam0, sp[SP_INIT_PEAK] * sp[SP_KMU + i]), sp[SP_LAM_MIN])
+        st[i, S_LAM_C] = lam0
+        st[i, S_LAM_CMD] = lam0
         st[i, S_DSIGN] = 1.0
         st[i, S_ELAST] = 1.0     # the linear part of the curve until measured
         st[i, S_LAM_PAST] = sp[SP_LAM_MAX]

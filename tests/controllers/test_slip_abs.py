@@ -522,6 +522,28 @@ def test_a_stiffer_tyre_than_coded_keeps_its_utilisation(tmp_path):
     assert u >= 0.95                                    # measured 0.987
 
 
+def test_the_search_starts_at_most_the_sedans_share_of_the_coded_peak():
+    sp = sa.load_slip_abs_params()
+    f, lam0 = sp[sa.SP_INIT_PEAK], sp[sa.SP_LAM_INIT]
+    assert f * 0.122 >= lam0              # the fitted Sedan file's ratio: its start stays
+    for k_mu, expect in ((0.0, lam0),                      # not coded: the plain start
+                         (0.122, lam0), (0.133, lam0),     # Sedan, SUV: capped at 0.08
+                         (0.071, f * 0.071),               # LKX 1.8: 0.047, below its 0.075
+                         (1e-4, sp[sa.SP_LAM_MIN])):       # never below the search's bound
+        st = sa.slip_abs_init(sa.code_vehicle(sp, 0.336, 1.2, np.full(4, 3e-4), k_mu), 4)
+        assert st[:4, sa.S_LAM_C] == pytest.approx(expect, rel=1e-12)
+        assert st[:4, sa.S_LAM_CMD] == pytest.approx(expect, rel=1e-12)
+
+
+def test_a_stiffer_tyre_than_coded_keeps_its_utilisation_at_mid_speed(tmp_path):
+    # from a start of 0.08, above the LKX 1.8 tyre's dry peak (0.075), the first climb ran
+    # past it and from 44 km/h the stop used 0.475 of the ideal (32-52 km/h: 0.47-0.75)
+    sc = dataclasses.replace(_scenario(44, 1.0),
+                             tyre_file=_sedan_with_stiffness(tmp_path, 1.8))
+    u, _ = _utilisation(sc)
+    assert u >= 0.95                                    # measured 0.983
+
+
 def test_free_rolling_rule_ignores_a_locked_wheel():
     # a wheel locked at standstill on glare ice moves with the car's 0.2 m/s^2 too, but its
     # slip is 1: it must not pull the estimate down (it took it to 0, the ECU switched off
