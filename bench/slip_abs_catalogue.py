@@ -9,10 +9,11 @@ reported from the driver's demand (R13) and against the ideal distance.
                                                  [--jobs N] [--json FILE]
     .venv/bin/python bench/slip_abs_catalogue.py --grid [--speeds KMH ...] [--jobs N]
 
-``--grid`` runs the same stops over a grid instead of the case list: four roads (dry 1.0,
-wet 0.7, snow 0.3, ice 0.1) x three tyres (the Sedan file the ECUs are coded for, the SUV
-file, and the Sedan file at LKX 1.8, whose peak lies at slip 0.075 on dry against 0.13) x
-speeds 16-60 km/h in 4 km/h steps and 80-160 km/h.  It prints, per tyre and road, the
+``--grid`` runs the same stops over a grid instead of the case list: two relaxation scales
+(the bench's 0.3 and the tyre files' own lengths, 1.0) x four roads (dry 1.0, wet 0.7, snow
+0.3, ice 0.1) x three tyres (the Sedan file the ECUs are coded for, the SUV file, and the
+Sedan file at LKX 1.8, whose peak lies at slip 0.075 on dry against 0.13) x speeds 16-60
+km/h in 4 km/h steps and 80-160 km/h.  It prints, per tyre and road, the
 mean and worst utilisation, how many stops fall short of issue 11's targets (0.95 on dry
 and wet, 0.90 on snow and ice; a stop that does not reach 10 % of v0 within the run counts
 as short) and how many lock a wheel longer than 0.15 s above 15 km/h, then the map of
@@ -91,6 +92,8 @@ QUICK = ("dry_100", "wet_100", "snow_80", "ice_50", "relax1_dry_100", "suv_dry_1
 GRID_ROADS = {"dry": (1.0, 0.95), "wet": (0.7, 0.95), "snow": (0.3, 0.90), "ice": (0.1, 0.90)}
 GRID_SPEEDS = (*range(16, 61, 4), 80, 100, 130, 160)
 GRID_TYRES = ("sedan", "suv", "lkx1.8")
+# the bench's 0.3 (the paper's stop's calibration) and the tyre files' own relaxation lengths
+GRID_RELAXATIONS = (0.3, 1.0)
 
 
 def _sedan_lkx(lkx):
@@ -109,11 +112,19 @@ def _sedan_lkx(lkx):
     return str(out)
 
 
-def grid_cases(speeds=GRID_SPEEDS):
-    """(name, km/h, mu, tyre file, relaxation scale) over the grid's roads x tyres x speeds."""
+def grid_cases(speeds=GRID_SPEEDS, relaxations=GRID_RELAXATIONS):
+    """(name, km/h, mu, tyre file, relaxation scale) over the grid's relaxation scales x
+    roads x tyres x speeds."""
     files = {"sedan": "sedan_pac2002", "suv": SUV, "lkx1.8": _sedan_lkx(1.8)}
-    return [(f"{ty}_{road}_{k:g}", k, mu, files[ty], 0.3)
-            for road, (mu, _) in GRID_ROADS.items() for ty in GRID_TYRES for k in speeds]
+    return [(f"{_grid_tyre(ty, rx)}_{road}_{k:g}", k, mu, files[ty], rx)
+            for rx in relaxations for road, (mu, _) in GRID_ROADS.items()
+            for ty in GRID_TYRES for k in speeds]
+
+
+def _grid_tyre(ty, relaxation):
+    """The grid's tyre label: the file, and the relaxation scale where it is not the bench's
+    0.3 (``relax1`` for the tyre file's own relaxation lengths)."""
+    return ty if relaxation == 0.3 else f"{ty}-relax{relaxation:g}"
 
 
 def grid_report(rows, speeds):
@@ -123,9 +134,10 @@ def grid_report(rows, speeds):
     lines = ["| ABS | tyre | road | mean | worst (km/h) | short of target | "
              "locks > 0.15 s |", "|---|---|---|---|---|---|---|"]
     grid = []
+    tyres = dict.fromkeys(r["case"].rsplit("_", 2)[0] for r in rows)
     for abs_type in dict.fromkeys(r["abs"] for r in rows):
         for road, (_, target) in GRID_ROADS.items():
-            for ty in GRID_TYRES:
+            for ty in tyres:
                 rr = [r for r in rows if r["abs"] == abs_type
                       and r["case"].startswith(f"{ty}_{road}_")]
                 if not rr:
@@ -212,11 +224,13 @@ def main(argv=None):
     ap.add_argument("--grid", action="store_true",
                     help="roads x tyres x speeds instead of the case list (module docstring)")
     ap.add_argument("--speeds", nargs="*", type=float, help="--grid's speeds, km/h")
+    ap.add_argument("--relaxations", nargs="*", type=float,
+                    help="--grid's relaxation scales (default 0.3 and 1.0)")
     a = ap.parse_args(argv)
     types = ("threshold", "slip") if a.abs == "both" else (a.abs,)
     if a.grid:
         speeds = tuple(a.speeds) if a.speeds else GRID_SPEEDS
-        cases = grid_cases(speeds)
+        cases = grid_cases(speeds, tuple(a.relaxations) if a.relaxations else GRID_RELAXATIONS)
     else:
         cases = [c for c in CASES
                  if (not a.quick or c[0] in QUICK) and (not a.only or c[0] in a.only)]
