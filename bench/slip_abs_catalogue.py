@@ -7,7 +7,8 @@ reported from the driver's demand (R13) and against the ideal distance.
 
     .venv/bin/python bench/slip_abs_catalogue.py [--abs slip|threshold|both] [--quick]
                                                  [--jobs N] [--json FILE]
-    .venv/bin/python bench/slip_abs_catalogue.py --grid [--speeds KMH ...] [--jobs N]
+    .venv/bin/python bench/slip_abs_catalogue.py --grid [--abs ...] [--speeds KMH ...]
+                                                 [--relaxations S ...] [--jobs N]
 
 ``--grid`` runs the same stops over a grid instead of the case list: two relaxation scales
 (the bench's 0.3 and the tyre files' own lengths, 1.0) x four roads (dry 1.0, wet 0.7, snow
