@@ -37,12 +37,18 @@ Per ECU cycle and wheel
    peak, negative past it).  Each estimate averages the half just ended and the one of
    its sign before it against the half between them, so a force that drifts linearly over
    the three (the load and the speed's friction change through a stop) cancels; the first
-   after a restart takes the last two halves alone.  The centre moves in log space,
-   ``ln lambda_c += gain (e - e_target)``.  The elasticity is scale-free: it needs neither
-   the wheel load nor the road friction, and on every Magic-Formula curve tried (two tyre
-   files, mu 0.1-1.0, 3-7 kN) ``e = 0.2`` (``elasticity_target``) sits at 95-97 % of the
-   peak force, while the peak slip itself moves from 0.015 (ice) to 0.18 (dry); the
-   distance from the peak is the loop's margin against the wheel's instability past it.
+   after a restart takes the last two halves alone.  The tyre's force follows the slip
+   through its relaxation length (``sigma dkappa/dt = v (lambda - kappa)``, the car's own
+   model), a lag of ``sigma / v`` that at low speed is as long as a half period: the
+   ``ln lambda`` the search averages is the slip relaxed through the coded length
+   (``search_relaxation_factor`` times it; the fitted tyre's, at the load the car's
+   deceleration puts on the wheel), so the pair it reads lies on the steady curve.  The
+   centre moves in log space, ``ln lambda_c += gain (e - e_target)``.  The elasticity is
+   scale-free: it needs neither the wheel load nor the road friction, and on every
+   Magic-Formula curve tried (two tyre files, mu 0.1-1.0, 3-7 kN) ``e = 0.2``
+   (``elasticity_target``) sits at 95-97 % of the peak force, while the peak slip itself
+   moves from 0.015 (ice) to 0.18 (dry); the distance from the peak is the loop's margin
+   against the wheel's instability past it.
 3b. **Friction bounds** on the centre (:func:`_friction_bounds`): the peak slip moves with
    the road's friction, the peak slip per unit of friction used much less (the brush
    model's full-sliding slip ``3 mu F_z / C_kappa``; Pacejka, *Tyre and Vehicle Dynamics*,
@@ -127,6 +133,7 @@ constant        unit    meaning (wheel rows)
 ``S_CAP_A``     m/s^2   largest car deceleration since then
 ``S_LOW_T``     s       time the slow slip has been below ``reclimb_below_fraction``
 ``S_REL_T``     s       time the wheel has been past the release threshold
+``S_LAM_RELAX`` --      slip relaxed through the coded relaxation length (step 3)
 ==============  ======  =========================================================
 
 Estimator row: ``E_V_REF`` (m/s), ``E_AX_F`` (filtered accelerometer, m/s^2),
@@ -239,7 +246,10 @@ SP_AUTH = 64             # the loop's least authority per unit slip, x the held 
 SP_W_C_MAX = 65          # 1/s, the bandwidth rises up to this to give it
 SP_REL_SLOW_V = 66       # m/s, below: a wheel past its peak before releases on the slow slip
 SP_INIT_PEAK = 67        # the start is at most this x the coded peak slip per friction (0: off)
-N_SLIP_PARAMS = 68
+SP_SIGMA = 68            # m, coded: the tyre's relaxation length at static load, + wheel (4)
+SP_SIGMA_SLOPE = 72      # m per m/s^2 of deceleration, coded: its change with the load, + wheel
+SP_SEARCH_RELAX = 76      # the search reads the slip relaxed through this x the coded length
+N_SLIP_PARAMS = 77
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -292,6 +302,7 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "slip_bandwidth_max_rad_per_s": (SP_W_C_MAX, 1.0, 0.1, 200.0),
     "release_slow_slip_below_m_per_s": (SP_REL_SLOW_V, 1.0, 0.0, 50.0),
     "slip_target_initial_peak_fraction": (SP_INIT_PEAK, 1.0, 0.0, 2.0),
+    "search_relaxation_factor": (SP_SEARCH_RELAX, 1.0, 0.0, 5.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -329,7 +340,8 @@ S_CAP_T = 30             # s since the friction cap was set off (-1: none pendin
 S_CAP_A = 31             # m/s^2, largest deceleration since then
 S_LOW_T = 32             # s the slow slip has been below reclimb_below_fraction of the centre
 S_REL_T = 33             # s the wheel has been past the release threshold
-N_SLIP_STATE = 34
+S_LAM_RELAX = 34         # slip relaxed through the coded relaxation length (the search reads it)
+N_SLIP_STATE = 35
 E_V_REF = 0
 E_AX_F = 1
 E_STARTED = 2
@@ -367,17 +379,24 @@ def load_slip_abs_params(path: str | Path = SLIP_ABS_FILE) -> np.ndarray:
 
 
 def code_vehicle(sp: np.ndarray, wheel_radius: float, wheel_inertia: float,
-                 brake_gain, peak_slip_per_friction=0.0, wheel_y=0.0) -> np.ndarray:
+                 brake_gain, peak_slip_per_friction=0.0, wheel_y=0.0,
+                 relaxation_length=0.0, relaxation_length_per_decel=0.0) -> np.ndarray:
     """A copy of ``sp`` with the car's data an ECU is coded with: rolling radius [m],
     wheel spin inertia [kg m^2], the brake gain of each corner [N m / Pa] and, per wheel,
     the fitted tyre's peak slip per unit of friction used (0: not coded, the friction cap
-    and floor are off) and the wheel's lateral position from the centre line [m, left +]."""
+    and floor are off), the wheel's lateral position from the centre line [m, left +] and
+    the tyre's relaxation length at the wheel's static load [m] with its change per m/s^2
+    of the car's deceleration (the load transfer) [m s^2 / m] (0: not coded, the search
+    reads the slip itself)."""
     out = np.array(sp, float)
     out[SP_R_W] = wheel_radius
     out[SP_I_W] = wheel_inertia
     out[SP_KB:SP_KB + 4] = np.asarray(brake_gain, float)
     out[SP_KMU:SP_KMU + 4] = np.broadcast_to(np.asarray(peak_slip_per_friction, float), 4)
     out[SP_YW:SP_YW + 4] = np.broadcast_to(np.asarray(wheel_y, float), 4)
+    out[SP_SIGMA:SP_SIGMA + 4] = np.broadcast_to(np.asarray(relaxation_length, float), 4)
+    out[SP_SIGMA_SLOPE:SP_SIGMA_SLOPE + 4] = np.broadcast_to(
+        np.asarray(relaxation_length_per_decel, float), 4)
     return out
 
 
@@ -724,6 +743,15 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
         row[S_SLIP] += k_s * (lam_raw - row[S_SLIP])
         row[S_LAM_SLOW] += k_end * (lam_raw - row[S_LAM_SLOW])
         lam = row[S_SLIP]
+        # the slip the tyre has relaxed to: its force follows the wheel's slip through
+        # sigma / v (the carcass's relaxation length, coded at the load this deceleration
+        # puts on the wheel), so the search reads the force against it (step 3)
+        sigma = sp[SP_SEARCH_RELAX] * (sp[SP_SIGMA + i] + sp[SP_SIGMA_SLOPE + i] * decel)
+        if sigma > 0.0:
+            row[S_LAM_RELAX] += (1.0 - math.exp(-v_hub * dt_ecu / sigma)) \
+                * (lam - row[S_LAM_RELAX])
+        else:
+            row[S_LAM_RELAX] = lam
         p_drv = max(p_driver[i], 0.0)
         if i == gma_side:
             p_drv = min(p_drv, gma_cap)
@@ -760,10 +788,10 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
             # -- friction-peak search: square dither on the slip target --
             row[S_DTIME] += dt_ecu
             regulated = abs(lam - row[S_LAM_CMD]) < 0.5 * row[S_LAM_CMD]
-            if row[S_DTIME] >= sp[SP_SETTLE_FRAC] * half and lam > 0.0 \
+            if row[S_DTIME] >= sp[SP_SETTLE_FRAC] * half and row[S_LAM_RELAX] > 0.0 \
                     and row[S_FORCE] > _F_FLOOR and regulated:
                 row[S_SUM_F] += math.log(row[S_FORCE])
-                row[S_SUM_L] += math.log(lam)
+                row[S_SUM_L] += math.log(row[S_LAM_RELAX])
                 row[S_SUM_N] += 1.0
             if row[S_DTIME] >= half:
                 if row[S_SUM_N] >= 2.0:

@@ -51,7 +51,7 @@ from scenarios.result import (
 from scenarios.schema import Scenario
 from vehicle import chassis as ch
 from vehicle import powertrain as pw
-from vehicle.ideal_stop import tyre_peak_slip_per_friction
+from vehicle.ideal_stop import tyre_peak_slip_per_friction, tyre_relaxation_length
 from vehicle.parameters import TYRE_SETS, check_vehicle_tyre, load_vehicle, vehicle_path
 from vehicle.tir import load_tyre, with_scaling
 
@@ -369,10 +369,13 @@ def prepare(sc: Scenario) -> dict:
             # gains, and with its tyre's peak slip per unit friction
             sp = (sa.load_slip_abs_params() if sc.abs_params == "default"
                   else sa.load_slip_abs_params(sc.abs_params))
+            sigma0 = tyre_relaxation_length(pv)
+            sigma_slope = ((tyre_relaxation_length(pv, decel_g=_CODED_DECEL_G) - sigma0)
+                           / (_CODED_DECEL_G * float(pv[ch.P_G])))
             ap = sa.code_vehicle(sp, float(pv[ch.P_RW]), float(pv[ch.P_IW]),
                                  cp[:, co.CP_TB_GAIN],
                                  tyre_peak_slip_per_friction(pv, decel_g=_CODED_DECEL_G),
-                                 pv[ch.P_YW:ch.P_YW + 4])
+                                 pv[ch.P_YW:ch.P_YW + 4], sigma0, sigma_slope)
         else:
             abs_file = ab.ABS_FILE if sc.abs_params == "default" else sc.abs_params
             ap = ab.load_abs_params(abs_file, wheel_radius_m=float(pv[ch.P_RW]))

@@ -34,7 +34,7 @@ import numpy as np
 from numba import njit
 
 from vehicle import chassis as ch
-from vehicle.tyre import tyre_forces
+from vehicle.tyre import relaxation_lengths, tyre_forces
 
 _GOLDEN = 0.6180339887498949
 
@@ -222,4 +222,22 @@ def tyre_peak_slip_per_friction(pv, v: float = 20.0, decel_g: float = 0.0) -> np
         fz = _steady_wheel_load(pv, i, decel_g * pv[ch.P_G])
         f, k = peak_braking_force(fz, 1.0, tp, v)
         out[i] = k / (f / fz)
+    return out
+
+
+def tyre_relaxation_length(pv, decel_g: float = 0.0) -> np.ndarray:
+    """Per wheel (FL, FR, RL, RR): the tyre's longitudinal relaxation length [m] at the
+    wheel's load in a steady stop at ``decel_g`` g (0: static), as the car's tyre model has
+    it (:func:`vehicle.tyre.relaxation_lengths`, the scenario's ``relaxation_scale``
+    included).
+
+    What the slip-control ECU is coded with to read the tyre's force against the slip the
+    tyre has relaxed to (``controllers/slip_abs.py``, step 3): the force follows the
+    wheel's slip through ``sigma / v`` of lag, 0.09 s at 30 km/h for the Sedan file's own
+    0.73 m."""
+    tp = pv[ch.P_TYRE:]
+    out = np.empty(4)
+    for i in range(4):
+        fz = _steady_wheel_load(pv, i, decel_g * pv[ch.P_G])
+        out[i] = relaxation_lengths(fz, tp, pv[ch.P_SIGMA_MIN])[0]
     return out

@@ -544,6 +544,85 @@ def test_a_stiffer_tyre_than_coded_keeps_its_utilisation_at_mid_speed(tmp_path):
     assert u >= 0.95                                    # measured 0.983
 
 
+def test_coded_relaxation_length_is_the_tyre_models_at_the_stops_loads():
+    # hand calculation (PAC2002, vehicle/tyre.py): sigma_k = Fz (PTX1 + PTX2 dfz)
+    # exp(-PTX3 dfz) R0 / Fz0' LSGKP at each wheel's load in a steady stop, linear in the
+    # scenario's relaxation_scale; code_vehicle takes it at rest and its change per m/s^2
+    from vehicle.ideal_stop import tyre_relaxation_length
+    from vehicle.parameters import TYRE_SETS
+    from vehicle.tir import read_tir
+    c = read_tir(TYRE_SETS["sedan_pac2002"][1]).coeffs
+    for relax in (0.3, 1.0):
+        pv = prepare(_scenario(100, 1.0, relaxation_scale=relax))["pv"]
+        m, g, h = pv[ch.P_M], pv[ch.P_G], pv[ch.P_H]
+        xf, xr = pv[ch.P_XW], -pv[ch.P_XW + 2]
+        fz0 = c["FNOMIN"] * c.get("LFZO", 1.0)
+        for decel_g in (0.0, 0.8):
+            fz = m * g * xr / (xf + xr) / 2 + m * decel_g * g * h / (xf + xr) / 2
+            dfz = (fz - fz0) / fz0
+            hand = (fz * (c["PTX1"] + c["PTX2"] * dfz) * np.exp(-c["PTX3"] * dfz)
+                    * c["UNLOADED_RADIUS"] / fz0 * relax)
+            assert tyre_relaxation_length(pv, decel_g)[0] == pytest.approx(hand, rel=1e-9)
+    # the front wheels' length grows with the load the stop moves onto them, the rears'
+    # shrinks; left and right alike
+    s0, s8 = tyre_relaxation_length(pv), tyre_relaxation_length(pv, 0.8)
+    assert s8[0] > s0[0] and s8[2] < s0[2] and s0[0] == s0[1] and s8[2] == s8[3]
+    ap = prepare(dataclasses.replace(_scenario(100, 1.0, relaxation_scale=1.0),
+                                     abs_type="slip"))["ap"]
+    sigma = ap[sa.SP_SIGMA:sa.SP_SIGMA + 4] + ap[sa.SP_SIGMA_SLOPE:sa.SP_SIGMA_SLOPE + 4] \
+        * 0.8 * pv[ch.P_G]
+    assert ap[sa.SP_SIGMA:sa.SP_SIGMA + 4] == pytest.approx(s0, rel=1e-12)
+    assert sigma == pytest.approx(s8, rel=1e-12)
+
+
+def test_the_search_reads_the_slip_the_tyre_has_relaxed_to():
+    # the tyre's force follows the wheel's slip through sigma / v (vehicle/chassis.py:
+    # sigma dkappa/dt = v (lambda - kappa)); the ECU relaxes the slip it regulates on the
+    # same way, with the coded length, and its search reads the force against that
+    sp0 = sa.load_slip_abs_params()
+    r, iw, v, sigma = 0.336, 1.2, 10.0, 0.8
+    for coded in (sigma, 0.0):
+        sp = sa.code_vehicle(sp0, r, iw, np.full(4, 3e-4), 0.12, 0.0, coded, 0.0)
+        st = sa.slip_abs_init(sp, 4)
+        out = np.zeros(4)
+        omega = np.full(4, v / r)
+        sa.slip_abs_step(st, omega, np.full(4, 80e5), 0.0, 0.0, out, sp, 0.005, out, True)
+        omega[0] = 0.9 * v / r                   # FL steps to a slip of 0.1
+        relaxed = st[0, sa.S_LAM_RELAX]
+        n = int(round(sigma / v / 0.005))        # the time the car takes to travel sigma
+        for _ in range(n):
+            sa.slip_abs_step(st, omega, np.full(4, 80e5), 0.0, 0.0, out, sp, 0.005, out,
+                             True)
+            vh = st[4, sa.E_V_REF]
+            if coded > 0.0:
+                relaxed += (1 - np.exp(-vh * 0.005 / coded)) * (st[0, sa.S_SLIP] - relaxed)
+            else:
+                relaxed = st[0, sa.S_SLIP]
+            assert st[0, sa.S_LAM_RELAX] == pytest.approx(relaxed, rel=1e-12, abs=1e-15)
+        slip = st[0, sa.S_SLIP]
+        if coded > 0.0:
+            # one relaxation length travelled: 1 - 1/e of the step, a little less for the
+            # regulator's 10 ms slip filter in series
+            assert 0.55 * slip < st[0, sa.S_LAM_RELAX] < (1 - np.exp(-1.0)) * slip
+        else:
+            assert st[0, sa.S_LAM_RELAX] == slip             # not coded: the slip itself
+
+
+def test_reading_the_relaxed_slip_keeps_the_peak_with_the_tyres_own_relaxation(tmp_path,
+                                                                                suv_car):
+    # the SUV file with its own relaxation lengths (0.63 m at the front at rest), dry, from
+    # 52 km/h: the force lags the dither's slip by ~0.04 s, the half periods are 0.07 s, so
+    # against the slip itself the force's elasticity read too low and the search held the
+    # centre down the linear part of the curve (0.782 of the ideal)
+    tyre, car = suv_car
+    sc = dataclasses.replace(_scenario(52, 1.0, relaxation_scale=1.0), tyre_file=tyre,
+                             vehicle=car)
+    u_on, _ = _utilisation(sc)
+    off = _variant(tmp_path, "no_relax", search_relaxation_factor=0.0)
+    u_off, _ = _utilisation(dataclasses.replace(sc, abs_params=off))
+    assert u_on >= 0.90 and u_off < 0.85                # measured 0.934 and 0.782
+
+
 def test_free_rolling_rule_ignores_a_locked_wheel():
     # a wheel locked at standstill on glare ice moves with the car's 0.2 m/s^2 too, but its
     # slip is 1: it must not pull the estimate down (it took it to 0, the ECU switched off
