@@ -69,7 +69,13 @@ Per ECU cycle and wheel
    (the measured force of step 2) holds the pressure that balances the tyre; the feedback
    moves the slip at the same closed-loop bandwidth at every speed and on every part of
    the curve, before, at and past the peak (where a loop on the pressure alone sees the
-   wheel's open-loop pole turn unstable).
+   wheel's open-loop pole turn unstable).  The tyre's force follows the slip through its
+   relaxation length (step 3), at the rate ``v / sigma``: 3.8 /s at 16 km/h on the Sedan
+   file's own 1.16 m.  Where that is slower than ``relaxed_slip_lead_fraction`` of the
+   loop's bandwidth, the command leads the relaxed slip to the target (a cascade, the
+   outer loop at half the inner one's bandwidth):
+   ``lambda_cmd + (k w_c sigma / v - 1)(lambda_cmd - kappa)``, ``kappa`` the relaxed slip,
+   at most ``relaxed_slip_lead_max`` times the target.
 5. **First application**: the driver's demand passes at the actuator's full rate until the
    predicted slip ``lambda + t_pred dlambda/dt`` reaches the target; then the regulator
    takes over from the pressure reached (no step).  At low speed that hand-over comes at
@@ -249,7 +255,9 @@ SP_INIT_PEAK = 67        # the start is at most this x the coded peak slip per f
 SP_SIGMA = 68            # m, coded: the tyre's relaxation length at static load, + wheel (4)
 SP_SIGMA_SLOPE = 72      # m per m/s^2 of deceleration, coded: its change with the load, + wheel
 SP_SEARCH_RELAX = 76      # the search reads the slip relaxed through this x the coded length
-N_SLIP_PARAMS = 77
+SP_LEAD = 77             # the relaxed slip is led to the target at this x the slip loop's bandwidth
+SP_LEAD_MAX = 78         # ... with a command at most this x the target
+N_SLIP_PARAMS = 79
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -303,6 +311,8 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "release_slow_slip_below_m_per_s": (SP_REL_SLOW_V, 1.0, 0.0, 50.0),
     "slip_target_initial_peak_fraction": (SP_INIT_PEAK, 1.0, 0.0, 2.0),
     "search_relaxation_factor": (SP_SEARCH_RELAX, 1.0, 0.0, 5.0),
+    "relaxed_slip_lead_fraction": (SP_LEAD, 1.0, 0.0, 1.0),
+    "relaxed_slip_lead_max": (SP_LEAD_MAX, 1.0, 1.0, 5.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -542,7 +552,7 @@ def _climb(row, lam, sp, dt_ecu):
 
 
 @njit(cache=True)
-def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu):
+def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0):
     """Pressure reference that makes the wheel slip follow ``S_LAM_CMD`` (step 4).
 
     ``T_b = F R + I_w ((1 - lambda) a + v u) / R`` with the measured tyre force ``F`` and
@@ -562,12 +572,23 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu):
     ``slip_authority_per_pressure`` times the held pressure: on the linear part of the curve
     the pressure that moves the slip by a share of itself is that share of the held
     pressure, and a load change (the rear's in the pitch transient) asks a change in
-    proportion to it too, so the loop answers both alike at every pressure and speed."""
-    err = row[S_LAM_CMD] - lam
+    proportion to it too, so the loop answers both alike at every pressure and speed.
+
+    With the tyre's coded relaxation length ``sigma`` [m] (0: none) the command leads the
+    relaxed slip ``S_LAM_RELAX``, which the tyre's force follows at ``v / sigma``, to the
+    target at ``relaxed_slip_lead_fraction`` of ``w_c`` (an outer loop at half the inner
+    one's bandwidth is damped at ~0.7):
+    ``lambda_cmd + (k w_c sigma / v - 1)(lambda_cmd - kappa)``, where that factor is
+    positive, between the target and ``relaxed_slip_lead_max`` times it."""
     w_c = sp[SP_W_C]
     if sp[SP_AUTH] > 0.0:
         w_c = min(max(w_c, sp[SP_AUTH] * row[S_P_F] * kb * r / (iw * v)),
                   max(sp[SP_W_C_MAX], w_c))
+    cmd = row[S_LAM_CMD]
+    lead = sp[SP_LEAD] * w_c * sigma / v - 1.0
+    if sigma > 0.0 and lead > 0.0:
+        cmd = min(max(cmd + lead * (cmd - row[S_LAM_RELAX]), cmd), sp[SP_LEAD_MAX] * cmd)
+    err = cmd - lam
     u = w_c * err + row[S_INT]
     t_b = row[S_FORCE] * r + iw * ((1.0 - lam) * decel + v * u) / r
     p_raw = t_b / kb
@@ -830,7 +851,7 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
             row[S_LAM_CMD] = row[S_LAM_C] * (1.0 + sp[SP_DITHER] * row[S_DSIGN])
             # -- slip regulation: the wheel-spin equation inverted (see step 4), at the
             # speed of this wheel's hub, the one its slip is taken against --
-            p = _regulate(row, lam, v_hub, decel, p_drv, kb, r, iw, sp, dt_ecu)
+            p = _regulate(row, lam, v_hub, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma)
         row[S_P_OWN] = p
         if p > cap:
             # held below its own reference: its slip integral waits (no wind-up)

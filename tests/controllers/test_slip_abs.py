@@ -109,6 +109,31 @@ def test_regulator_keeps_an_authority_in_proportion_to_the_held_pressure(v, w_ex
     assert lam_dot == pytest.approx(w_expect * (lam_cmd - lam), rel=1e-9)
 
 
+@pytest.mark.parametrize("v, relaxed, expect", [
+    (4.0, 0.02, 0.08 + (0.5 * 20.0 * 0.8 / 4.0 - 1.0) * (0.08 - 0.02)),  # led: 0.14
+    (4.0, 0.0, 1.8 * 0.08),       # at most relaxed_slip_lead_max x the target
+    (4.0, 0.11, 0.08),            # a relaxed slip past the target: never below it
+    (10.0, 0.02, 0.08)])          # v / sigma 12.5 /s, faster than 0.5 w_c: no lead
+def test_the_command_leads_the_relaxed_slip_to_the_target(v, relaxed, expect):
+    # the tyre's force follows the slip at v / sigma; where that is slower than half the
+    # loop's bandwidth (20 rad/s here: 5 bar held, no authority rise) the regulator drives
+    # the wheel's slip toward lambda_cmd + (0.5 w_c sigma / v - 1)(lambda_cmd - kappa), so
+    # that the relaxed slip kappa reaches the target at 0.5 w_c
+    sp, r, iw, kb = _coded_wheel()
+    assert sp[sa.SP_LEAD] == 0.5 and sp[sa.SP_LEAD_MAX] == 1.8 and sp[sa.SP_W_C] == 20.0
+    force, lam, a, sigma = 2000.0, 0.05, 6.0, 0.8
+    row = _regulated_row(sp, 0.08, 0.08, force=force, p_f=5e5)
+    row[sa.S_LAM_RELAX] = relaxed
+    p = sa._regulate(row, lam, v, a, 200e5, kb, r, iw, sp, 0.005, sigma)
+    lam_dot = _slip_rate(p, force, lam, v, a, r, iw, kb)
+    assert lam_dot == pytest.approx(20.0 * (expect - lam), rel=1e-9)
+    plain = _regulated_row(sp, 0.08, 0.08, force=force, p_f=5e5)
+    plain[sa.S_LAM_RELAX] = relaxed
+    p0 = sa._regulate(plain, lam, v, a, 200e5, kb, r, iw, sp, 0.005)   # sigma not coded
+    assert _slip_rate(p0, force, lam, v, a, r, iw, kb) == pytest.approx(
+        20.0 * (0.08 - lam), rel=1e-9)
+
+
 def test_slip_integral_runs_only_while_the_error_is_inside_its_band():
     # the band is 0.5 x the target: an error of the target's size (a wheel past its peak)
     # leaves the integral as it was, an error of a fifth of it adds w_i x error x dt
@@ -620,7 +645,18 @@ def test_reading_the_relaxed_slip_keeps_the_peak_with_the_tyres_own_relaxation(t
     u_on, _ = _utilisation(sc)
     off = _variant(tmp_path, "no_relax", search_relaxation_factor=0.0)
     u_off, _ = _utilisation(dataclasses.replace(sc, abs_params=off))
-    assert u_on >= 0.90 and u_off < 0.85                # measured 0.934 and 0.782
+    assert u_on >= 0.90 and u_off < 0.85                # measured 0.939 and 0.782
+
+
+def test_leading_the_relaxed_slip_shortens_a_stop_on_the_tyres_own_relaxation(tmp_path):
+    # the Sedan file's own relaxation length (1.16 m at the front at rest), dry, 40 km/h:
+    # the force followed the regulated slip at v / sigma ~ 8 /s, and the wheels used 0.866
+    # of the ideal; led to the target at half the loop's bandwidth, 0.932
+    sc = _scenario(40, 1.0, relaxation_scale=1.0)
+    u_on, _ = _utilisation(sc)
+    off = _variant(tmp_path, "no_lead", relaxed_slip_lead_fraction=0.0)
+    u_off, _ = _utilisation(dataclasses.replace(sc, abs_params=off))
+    assert u_on >= 0.90 and u_off < 0.90                # measured 0.932 and 0.866
 
 
 def test_free_rolling_rule_ignores_a_locked_wheel():
