@@ -233,8 +233,8 @@ def tyre_relaxation_length(pv, decel_g: float = 0.0) -> np.ndarray:
 
     What the slip-control ECU is coded with to read the tyre's force against the slip the
     tyre has relaxed to (``controllers/slip_abs.py``, step 3): the force follows the
-    wheel's slip through ``sigma / v`` of lag, 0.09 s at 30 km/h for the Sedan file's own
-    0.73 m."""
+    wheel's slip through ``sigma / v`` of lag, 0.14 s at 30 km/h for the Sedan file's own
+    1.16 m (front wheel at rest; 0.35 m and 0.04 s at the catalogue's relaxation 0.3)."""
     tp = pv[ch.P_TYRE:]
     out = np.empty(4)
     for i in range(4):
