@@ -537,14 +537,18 @@ def test_friction_bounds_use_the_road_in_short_stops(tmp_path, kmh, mu, key, on_
                                             15 / 3.6) <= 0.15
 
 
-def test_a_stiffer_tyre_than_coded_keeps_its_utilisation(tmp_path):
+@pytest.mark.parametrize("kmh", [100, 44])
+def test_a_stiffer_tyre_than_coded_keeps_its_utilisation(tmp_path, kmh):
     # the ECU is coded with the fitted tyre's own ratio, so the floor follows a tyre whose
     # peak lies at a lower slip: the Sedan file at LKX 1.8 (peak slip 0.075 on dry, against
-    # 0.13; an absolute floor of 0.10 a / g, the Sedan tyre's, held it past its peak: 0.87)
-    sc = dataclasses.replace(_scenario(100, 1.0),
+    # 0.13; from 100 km/h an absolute floor of 0.10 a / g, the Sedan tyre's, held it past
+    # its peak: 0.87).  From 44 km/h, with a start of 0.08 above that peak, the first climb
+    # ran past it and the stop used 0.475 of the ideal (32-52 km/h: 0.47-0.75); the start
+    # now follows the coded peak too.  Measured 0.987 (100 km/h) and 0.983 (44 km/h)
+    sc = dataclasses.replace(_scenario(kmh, 1.0),
                              tyre_file=_sedan_with_stiffness(tmp_path, 1.8))
     u, _ = _utilisation(sc)
-    assert u >= 0.95                                    # measured 0.987
+    assert u >= 0.95
 
 
 def test_the_search_starts_at_most_the_sedans_share_of_the_coded_peak():
@@ -558,15 +562,6 @@ def test_the_search_starts_at_most_the_sedans_share_of_the_coded_peak():
         st = sa.slip_abs_init(sa.code_vehicle(sp, 0.336, 1.2, np.full(4, 3e-4), k_mu), 4)
         assert st[:4, sa.S_LAM_C] == pytest.approx(expect, rel=1e-12)
         assert st[:4, sa.S_LAM_CMD] == pytest.approx(expect, rel=1e-12)
-
-
-def test_a_stiffer_tyre_than_coded_keeps_its_utilisation_at_mid_speed(tmp_path):
-    # from a start of 0.08, above the LKX 1.8 tyre's dry peak (0.075), the first climb ran
-    # past it and from 44 km/h the stop used 0.475 of the ideal (32-52 km/h: 0.47-0.75)
-    sc = dataclasses.replace(_scenario(44, 1.0),
-                             tyre_file=_sedan_with_stiffness(tmp_path, 1.8))
-    u, _ = _utilisation(sc)
-    assert u >= 0.95                                    # measured 0.983
 
 
 def test_coded_relaxation_length_is_the_tyre_models_at_the_stops_loads():
