@@ -72,6 +72,17 @@ quarter-car rig of the tests, which checks the fixed-rate cycle above):
   slip's own growth trips -a); a slip of ``slip_trip_factor`` lambda1 starts a cycle
   without -a; lambda1 scales with the deceleration the car shows (the Magic Formula's
   peak slip falls with friction), never below ``slip_threshold_min``;
+- -a scales with the friction the car has shown: ``decel_threshold_g`` times
+  ``min(max(mu_held, floor) / full, 1)`` (``threshold_friction_floor_g``,
+  ``threshold_friction_full_g``), where ``mu_held`` is the filtered deceleration in g (the
+  one lambda1 reads), held at its peak and falling at most
+  ``threshold_friction_decay_g_per_s``.  Every wheel acceleration is a tyre torque
+  ``mu F_z r`` against the wheel's inertia, so on snow a wheel running past its peak
+  decelerates by a fraction of what it does on dry, and a fixed 1.6 g ended each
+  reduction while the wheel still ran deeper (the front wheels cycled to slip 0.16-0.19
+  against a peak at ~0.04 on R13-H's low surface).  The hold keeps -a where it was while
+  the car's deceleration dips in a release (followed at once, a rear wheel entering the
+  low surface of the 40 km/h high -> low test missed its outright release and locked);
 - the slip is computed from a low-passed wheel speed (``slip_filter_ms``: the 14-DoF wheel
   rings on its carcass at ~30 Hz at low speed);
 - a wheel beyond ``deep_slip`` is dumped ``deep_reduce_factor`` times faster and kept in
@@ -132,6 +143,7 @@ constant           unit    meaning (estimator row ``state[-1]``)
 ``E_STARTED``      --      1 after the first call (speeds and filters initialised)
 ``E_ACTIVE_TIME``  s       time with at least one wheel under ABS control (phase > 0)
 ``E_AX_FILT``      m/s^2   the accelerometer reading, low-passed (``accelerometer_filter_ms``)
+``E_MU_HOLD``      g       the friction the car has shown, peak-held (scales -a)
 =================  ======  ==========================================================
 
 Parameters
@@ -212,7 +224,10 @@ AP_RELEASE_FRAC = 38     # ... and above this fraction of the wheel's lock press
 AP_FIRST_DROP = 39       # first lock of a wheel: the reference drops to this fraction (1: off)
 AP_FIRST_CONTACT = 40    # s, the corner's gap closure: from then on the first-application cap ramps
 AP_DEEP_RELEASE = 41     # s deep in slip at p_min_deep before an outright release (0: never)
-N_ABS_PARAMS = 42
+AP_FRIC_FLOOR = 42       # g: -a scales with the friction the car has shown down to this
+AP_FRIC_FULL = 43        # g: ... and is the file's value from this friction up
+AP_FRIC_DECAY = 44       # g/s: the held friction falls at most this fast
+N_ABS_PARAMS = 45
 
 _DEEP_FLOOR_S = 0.08      # s deep in slip at p_min before the floor gives way to p_min_deep
 
@@ -260,6 +275,9 @@ _ABS_SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "first_release_fraction": (AP_FIRST_DROP, 1.0, 0.0, 1.0),
     "first_apply_contact_ms": (AP_FIRST_CONTACT, 1e-3, 0.0, 2000.0),
     "deep_slip_release_ms": (AP_DEEP_RELEASE, 1e-3, 0.0, 2000.0),
+    "threshold_friction_floor_g": (AP_FRIC_FLOOR, 1.0, 0.02, 1.5),
+    "threshold_friction_full_g": (AP_FRIC_FULL, 1.0, 0.02, 1.5),
+    "threshold_friction_decay_g_per_s": (AP_FRIC_DECAY, 1.0, 0.0, 100.0),
 }
 
 # Why each range (abs.yaml's value and reasoning are beside it there): the range is what
@@ -307,6 +325,9 @@ _ABS_WHY: dict[str, str] = {
     "first_release_fraction": "a fraction of the first lock pressure; 1 = no step",
     "first_apply_contact_ms": "a DEHB gap closure, 0-2 s",
     "deep_slip_release_ms": "0 = never; a few ECU cycles to a couple of seconds",
+    "threshold_friction_floor_g": "a friction the car shows, 0.02-1.5 g",
+    "threshold_friction_full_g": "a friction the car shows, 0.02-1.5 g (= the floor: fixed -a)",
+    "threshold_friction_decay_g_per_s": "0 = never falls; up to 100 g/s (no hold)",
 }
 assert set(_ABS_WHY) == set(_ABS_SCHEMA)
 
@@ -333,6 +354,7 @@ E_STARTED = 2
 E_ACTIVE_TIME = 3
 E_AX_FILT = 4            # low-passed accelerometer reading, m/s^2
 E_GMA_TIME = 5           # s, time since the front axle was found split (-1: not split)
+E_MU_HOLD = 6            # g, the friction the car has shown, peak-held (scales -a)
 N_ABS_STATE = 16
 
 PH_OFF = 0
@@ -389,6 +411,9 @@ def load_abs_params(path: str | Path = ABS_FILE, wheel_radius_m: float | None = 
             raise InputError(path, key, f"{shown(v)} is outside {lo:g} .. {hi:g}: "
                              f"{_ABS_WHY[key]}")
         ap[idx] = v * factor
+    if ap[AP_FRIC_FLOOR] > ap[AP_FRIC_FULL]:
+        raise InputError(path, "threshold_friction_floor_g",
+                         "must not be above threshold_friction_full_g (equal: a fixed -a)")
     if ap[AP_ACCEL_HIGH] <= ap[AP_ACCEL_THRESHOLD]:
         raise InputError(path, "accel_high_threshold_g",
                          "must be above accel_threshold_g (+A > +a)")
@@ -539,6 +564,11 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
             and est[E_ACTIVE_TIME] > 0.3):
         mu_seen = min(max(-est[E_AX_FILT] / G, 0.0), 1.0)
     lam1 = max(ap[AP_SLIP_THRESHOLD] * mu_seen, min(ap[AP_SLIP_MIN], ap[AP_SLIP_THRESHOLD]))
+    # -a scaled to the friction the car has shown (module docstring): the deceleration in
+    # g, held at its peak (1 until measured) and falling at most at the decay rate
+    mu_held = est[E_MU_HOLD] if est[E_MU_HOLD] > 0.0 else 1.0
+    est[E_MU_HOLD] = max(mu_seen, mu_held - ap[AP_FRIC_DECAY] * dt_ecu)
+    dec_a *= min(max(est[E_MU_HOLD], ap[AP_FRIC_FLOOR]) / ap[AP_FRIC_FULL], 1.0)
     lam_trip = ap[AP_SLIP_TRIP] * lam1 if ap[AP_SLIP_TRIP] > 0.0 else 1e9
 
     k_p = dt_ecu / (ap[AP_P_MODEL_TAU] + dt_ecu)

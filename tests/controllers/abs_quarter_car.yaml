@@ -59,3 +59,6 @@ release_until_bar: 3.0
 release_until_fraction: 0.0
 first_release_fraction: 1.0
 first_apply_contact_ms: 0.0
+threshold_friction_floor_g: 1.0   # a fixed -a (floor = full)
+threshold_friction_full_g: 1.0
+threshold_friction_decay_g_per_s: 1.0

@@ -25,11 +25,13 @@ from numba import njit
 
 from controllers.abs import (
     ABS_FILE,
+    AP_CYCLE_TIME,
     AP_REAPPLY_PERIOD,
     AP_REAPPLY_STEP,
     AP_SLIP_THRESHOLD,
     AP_V_OFF,
     E_ACTIVE_TIME,
+    E_MU_HOLD,
     E_V_REF,
     N_ABS_PARAMS,
     PH_OFF,
@@ -284,6 +286,48 @@ def test_wheel_recovers_after_a_step_from_dry_to_icy_road():
     assert log[late, 4].max() < 0.5
 
 
+def _first_application(ap, car_g, wheel_g, n_roll, n_brake):
+    """One wheel at 20 m/s in its first application (100 bar asked): the car decelerates
+    at ``car_g`` (the accelerometer), the wheel with it for ``n_roll`` ECU cycles, then at
+    ``wheel_g``.  The ECU is taken as having been in control for 1 s already, so that it
+    reads the friction.  Returns the held friction and the phase after each call."""
+    dt = ap[AP_CYCLE_TIME]
+    state = abs_init(ap, 1)
+    p_drv, p_ref, p_meas = np.array([100e5]), np.zeros(1), np.zeros(1)
+    v_car = v_w = 20.0
+    held, phase = [], []
+    for k in range(n_roll + n_brake):
+        abs_step(state, np.array([v_w / R_W]), p_drv, -car_g * G, p_meas, ap, dt, p_ref, True)
+        state[1, E_ACTIVE_TIME] = 1.0
+        held.append(state[1, E_MU_HOLD])
+        phase.append(state[0, S_PHASE])
+        v_car -= car_g * G * dt
+        v_w -= (car_g if k < n_roll else wheel_g) * G * dt
+        p_meas[0] = p_ref[0]
+    return np.array(held), np.array(phase)
+
+
+def test_minus_a_scales_with_the_friction_the_car_has_shown(tmp_path):
+    # abs.yaml: -a = 1.6 g x min(max(mu_held, 0.1) / 0.8, 1), mu_held the filtered
+    # deceleration in g held at its peak (1 until read) and falling at most 1 g/s. On a
+    # 0.3 g road that is 0.6 g: a wheel decelerating at 0.7 g there is past its peak, and
+    # the first application stops; with a fixed -a (floor = full) it runs on
+    ap = load_abs_params(wheel_radius_m=R_W)
+    dt = ap[AP_CYCLE_TIME]
+    held, phase = _first_application(ap, 0.3, 0.7, 200, 10)
+    # the hold falls from 1 by 1 g/s x dt a cycle ...
+    k = np.arange(100)
+    assert np.allclose(held[k], 1.0 - 1.0 * dt * k, rtol=0, atol=1e-12)
+    # ... until it meets the car's filtered deceleration, 0.3 g
+    assert held[199] == pytest.approx(0.3, abs=2e-3)
+    assert np.all(phase[:200] == PH_OFF)          # rolling with the car: no -a
+    assert np.any(phase[200:] > PH_OFF)           # 0.7 g beyond 0.6 g: -a within 50 ms
+    fixed = _edited(tmp_path, "threshold_friction_floor_g", "0.8")
+    _, phase = _first_application(load_abs_params(fixed, wheel_radius_m=R_W), 0.3, 0.7,
+                                  200, 10)
+    assert np.all(phase == PH_OFF)                # 1.6 g: not yet
+
+
 def test_stop_is_deterministic():
     a = _stop(True, True)[1]
     b = _stop(True, True)[1]
@@ -325,6 +369,7 @@ def _edited(tmp_path, key, value):
     ("reduce_rate_bar_per_s", ".nan"),    # NaN
     ("cycle_time_ms", "500"),             # out of range
     ("accel_high_threshold_g", "0.9"),    # +A not above +a
+    ("threshold_friction_floor_g", "0.9"),  # floor above full (0.8)
 ])
 def test_bad_parameter_raises_input_error_naming_file_and_key(tmp_path, key, value):
     p = _edited(tmp_path, key, value)

@@ -272,3 +272,52 @@ def test_slip_abs_z_al_holds_wherever_the_stop_starts(surface):
         share.append(z_al / z_ideal)
     assert min(share) >= 0.95, share
     assert max(share) / min(share) - 1.0 <= 0.02, share
+
+
+def test_threshold_abs_on_the_low_surface_turns_back_near_the_peak(tmp_path):
+    # R13-H's low surface (k 0.27): -a scales with the friction the car has shown
+    # (abs.yaml, threshold_friction_*). With the fixed 1.6 g a front wheel running past its
+    # peak (~0.04) never reached -a, each reduction ended early and the wheel cycled to slip
+    # 0.26-0.28; z_AL was 0.77 of the tyre-limited ideal's over the same band (every wheel
+    # at its own peak, vehicle/ideal_stop.py). From 52, 55 and 58 km/h, measured
+    # 2026-12-13: 0.89-0.90 of the ideal, front slip at most 0.088-0.097 (fixed -a from
+    # 55 km/h: 0.767, 0.257)
+    import yaml
+    from scipy.integrate import trapezoid
+
+    from controllers.abs import ABS_FILE
+    from scenarios import scenario_from_dict, simulate
+    from vehicle.ideal_stop import tyre_limited_deceleration
+
+    fixed = tmp_path / "abs_fixed.yaml"
+    text = ABS_FILE.read_text()
+    assert "threshold_friction_floor_g: 0.1 " in text
+    fixed.write_text(text.replace("threshold_friction_floor_g: 0.1 ",
+                                  "threshold_friction_floor_g: 0.8 "))   # = full: fixed -a
+    src = cat.CATALOGUE_DIR / "zal_low.yaml"
+    kmh = 1 / 3.6
+    band = np.linspace(15 * kmh, 45 * kmh, 61)
+
+    def run(v0_kmh, params=None):
+        d = yaml.safe_load(src.read_text())
+        d["initial_speed_kmh"] = v0_kmh
+        if params:
+            d["abs"]["params"] = str(params)
+        res = simulate(scenario_from_dict(d, source=src))
+        tr = res.trace
+        z_al = cat.braking_rate_45_15(cat.crossing_time(tr["t_s"], tr["vx_mps"], 45 * kmh,
+                                                        15 * kmh))
+        mu = d["road"]["segments"][0]["mu_left"]
+        a = np.array([tyre_limited_deceleration(res.prepared["pv"], [mu] * 4, float(v))
+                      for v in band])
+        z_ideal = cat.braking_rate_45_15(trapezoid(1.0 / a, band))
+        m = (tr["vx_mps"] < 45 * kmh) & (tr["vx_mps"] > 15 * kmh)
+        slip = max(float(np.max(-tr[f"slip_{c}"][m])) for c in ("FL", "FR"))
+        return z_al / z_ideal, slip
+
+    for v0 in (52.0, 55.0, 58.0):
+        share, slip = run(v0)
+        assert share >= 0.87 and slip <= 0.12, (v0, share, slip)
+    share, slip = run(55.0, fixed)
+    assert share < 0.80 and slip > 0.2, (share, slip)
+
