@@ -11,10 +11,17 @@ speed or the road friction.
 
 Per ECU cycle and wheel
 -----------------------
-1. **Vehicle speed** ``v_ref``: the accelerometer integrated from the free-rolling start
-   (its reading ``ax`` is negative when braking), falling ``ref_ramp_margin`` faster than
-   measured so that a sensor offset cannot hold it above the car, and never below the
-   fastest wheel (no braked wheel turns faster than the car rolls).  A wheel held at the
+1. **Vehicle speed** ``v_ref``: the accelerometer's braking part, ``min(ax, 0)``,
+   integrated from the free-rolling start (``ax`` is negative when braking), falling
+   ``ref_ramp_margin`` faster than measured so that a sensor offset cannot hold it above
+   the car, and never below the fastest wheel (no braked wheel turns faster than the car
+   rolls).  Dropping the positive readings (the car pushed forward for a few ms by wheels
+   spinning up past it) biases the estimate low when the car's acceleration swings through
+   zero: on the Sedan file at LKX 1.8 on wet from 44 km/h the wheels cycle hard and the
+   estimate was 3.6 % below the car after 1.5 s.  Integrating the raw reading lifts that
+   stop from 0.47 to 0.63, but its estimate then ends 1.9 % above the car (recovering
+   wheels lift it and nothing pulls it down), and the grid of
+   ``bench/slip_abs_catalogue.py`` falls from 0.895 to 0.885 (README).  A wheel held at the
    lowest reference for ``free_rolling_time_ms`` while it moves with the car rolls free,
    and the estimate comes down to it (an estimate lifted above the car by a recovering
    wheel's overshoot would otherwise only fall with the accelerometer).  In a turn each
@@ -694,6 +701,8 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
     if started:
         k_ax = dt_ecu / (sp[SP_AX_FILTER_TAU] + dt_ecu)
         est[E_AX_F] += k_ax * (ax_meas - est[E_AX_F])
+        # the braking part only (module docstring, step 1: a known low bias where the car's
+        # acceleration swings through zero)
         ramp = est[E_V_REF] + (min(ax_meas, 0.0) - sp[SP_RAMP_MARGIN]) * dt_ecu
         # a wheel spinning up after a deep slip overshoots the car for tens of ms (carcass
         # wind-up): it may lift the estimate above the ramp only at a bounded rate

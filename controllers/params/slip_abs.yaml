@@ -9,7 +9,7 @@
 # --- timing and sensing -------------------------------------------------------------------
 cycle_time_ms: 5.0               # ECU loop, as the threshold ABS (controllers/params/abs.yaml)
 wheel_filter_ms: 10.0            # low-pass on the differentiated wheel speed and, identically, on the pressure sensor (keeps the two terms of the force estimate in phase); two ECU cycles: damps the ~15 Hz wheel-tyre ringing, the slip loop is ~2 Hz
-accelerometer_filter_ms: 20.0    # low-pass of the accelerometer for the deceleration feed-forward only (the speed estimate integrates the raw reading); ~8 Hz as the threshold ABS
+accelerometer_filter_ms: 20.0    # low-pass of the accelerometer for the deceleration feed-forward only (the speed estimate integrates the raw reading's braking part, min(ax, 0): controllers/slip_abs.py, step 1); ~8 Hz as the threshold ABS
 ref_ramp_margin_g: 0.001         # the speed estimate falls this much faster than the accelerometer says, so an offset up to it cannot hold the estimate above the car; the fastest wheel bounds it from below. 0.001 g over a 4 s dry stop is 0.04 m/s (0.4 % slip at 10 m/s); an offset-learned MEMS sensor is good to ~0.002-0.005 g. Over a long stop with no wheel rolling free the margin itself adds up (README, "Glare ice from 100 km/h")
 switch_off_speed_m_per_s: 1.5    # below this estimated speed the driver demand passes: slip is ill-defined near standstill; a slip loop on wheel speeds stays meaningful lower than a threshold logic (its 2.5 m/s), 1.5 m/s = 5.4 km/h
 
