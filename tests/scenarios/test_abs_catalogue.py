@@ -236,6 +236,35 @@ def test_k_test_applies_the_pedal_in_0_3_s_so_k_is_the_road_not_the_step(tmp_pat
     assert z_ramp > 1.05 * z_14
 
 
+def _z_al_share(surface, v0_kmh, abs_type=None, params=None):
+    """The catalogue's zal file started at ``v0_kmh``: z_AL over the tyre-limited ideal's
+    over the same 45 -> 15 km/h band (every wheel at its own peak, vehicle/ideal_stop.py:
+    the road's physics, not the ECU), and the trace."""
+    import yaml
+    from scipy.integrate import trapezoid
+
+    from scenarios import scenario_from_dict, simulate
+    from vehicle.ideal_stop import tyre_limited_deceleration
+
+    src = cat.CATALOGUE_DIR / f"zal_{surface}.yaml"
+    kmh = 1 / 3.6
+    band = np.linspace(15 * kmh, 45 * kmh, 61)
+    d = yaml.safe_load(src.read_text())
+    d["initial_speed_kmh"] = v0_kmh
+    if abs_type:
+        d["abs"]["type"] = abs_type
+    if params:
+        d["abs"]["params"] = str(params)
+    res = simulate(scenario_from_dict(d, source=src))
+    tr = res.trace
+    z_al = cat.braking_rate_45_15(cat.crossing_time(tr["t_s"], tr["vx_mps"], 45 * kmh,
+                                                    15 * kmh))
+    mu = d["road"]["segments"][0]["mu_left"]
+    a = np.array([tyre_limited_deceleration(res.prepared["pv"], [mu] * 4, float(v))
+                  for v in band])
+    return z_al / cat.braking_rate_45_15(trapezoid(1.0 / a, band)), tr
+
+
 @pytest.mark.parametrize("surface", ["high", "low"])
 def test_slip_abs_z_al_holds_wherever_the_stop_starts(surface):
     # App. 2 1.2's z_AL = 0.849 / t(45 -> 15 km/h) with the slip-control ECU, the
@@ -247,29 +276,7 @@ def test_slip_abs_z_al_holds_wherever_the_stop_starts(surface):
     # The threshold ECU fails both on the high surface (0.918 / 0.804 / 0.922: whether its
     # first application's -a trips before the front wheel runs past its peak), which is
     # why its epsilon of 0.84 is one draw of 0.83-0.99 over 52-60 km/h (README)
-    import yaml
-    from scipy.integrate import trapezoid
-
-    from scenarios import scenario_from_dict, simulate
-    from vehicle.ideal_stop import tyre_limited_deceleration
-
-    src = cat.CATALOGUE_DIR / f"zal_{surface}.yaml"
-    kmh = 1 / 3.6
-    band = np.linspace(15 * kmh, 45 * kmh, 61)
-    share = []
-    for v0_kmh in (52.0, 55.0, 58.0):
-        d = yaml.safe_load(src.read_text())
-        d["abs"]["type"] = "slip"
-        d["initial_speed_kmh"] = v0_kmh
-        res = simulate(scenario_from_dict(d, source=src))
-        tr = res.trace
-        z_al = cat.braking_rate_45_15(cat.crossing_time(tr["t_s"], tr["vx_mps"], 45 * kmh,
-                                                        15 * kmh))
-        mu = d["road"]["segments"][0]["mu_left"]
-        a = np.array([tyre_limited_deceleration(res.prepared["pv"], [mu] * 4, float(v))
-                      for v in band])
-        z_ideal = cat.braking_rate_45_15(trapezoid(1.0 / a, band))
-        share.append(z_al / z_ideal)
+    share = [_z_al_share(surface, v0, "slip")[0] for v0 in (52.0, 55.0, 58.0)]
     assert min(share) >= 0.95, share
     assert max(share) / min(share) - 1.0 <= 0.02, share
 
@@ -282,42 +289,22 @@ def test_threshold_abs_on_the_low_surface_turns_back_near_the_peak(tmp_path):
     # at its own peak, vehicle/ideal_stop.py). From 52, 55 and 58 km/h, measured
     # 2026-12-13: 0.89-0.90 of the ideal, front slip at most 0.088-0.097 (fixed -a from
     # 55 km/h: 0.767, 0.257)
-    import yaml
-    from scipy.integrate import trapezoid
-
     from controllers.abs import ABS_FILE
-    from scenarios import scenario_from_dict, simulate
-    from vehicle.ideal_stop import tyre_limited_deceleration
 
     fixed = tmp_path / "abs_fixed.yaml"
     text = ABS_FILE.read_text()
     assert "threshold_friction_floor_g: 0.1 " in text
     fixed.write_text(text.replace("threshold_friction_floor_g: 0.1 ",
                                   "threshold_friction_floor_g: 0.8 "))   # = full: fixed -a
-    src = cat.CATALOGUE_DIR / "zal_low.yaml"
     kmh = 1 / 3.6
-    band = np.linspace(15 * kmh, 45 * kmh, 61)
 
     def run(v0_kmh, params=None):
-        d = yaml.safe_load(src.read_text())
-        d["initial_speed_kmh"] = v0_kmh
-        if params:
-            d["abs"]["params"] = str(params)
-        res = simulate(scenario_from_dict(d, source=src))
-        tr = res.trace
-        z_al = cat.braking_rate_45_15(cat.crossing_time(tr["t_s"], tr["vx_mps"], 45 * kmh,
-                                                        15 * kmh))
-        mu = d["road"]["segments"][0]["mu_left"]
-        a = np.array([tyre_limited_deceleration(res.prepared["pv"], [mu] * 4, float(v))
-                      for v in band])
-        z_ideal = cat.braking_rate_45_15(trapezoid(1.0 / a, band))
+        share, tr = _z_al_share("low", v0_kmh, params=params)
         m = (tr["vx_mps"] < 45 * kmh) & (tr["vx_mps"] > 15 * kmh)
-        slip = max(float(np.max(-tr[f"slip_{c}"][m])) for c in ("FL", "FR"))
-        return z_al / z_ideal, slip
+        return share, max(float(np.max(-tr[f"slip_{c}"][m])) for c in ("FL", "FR"))
 
     for v0 in (52.0, 55.0, 58.0):
         share, slip = run(v0)
         assert share >= 0.87 and slip <= 0.12, (v0, share, slip)
     share, slip = run(55.0, fixed)
     assert share < 0.80 and slip > 0.2, (share, slip)
-
