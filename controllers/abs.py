@@ -75,9 +75,9 @@ quarter-car rig of the tests, which checks the fixed-rate cycle above):
 - -a scales with the friction the car has shown: ``decel_threshold_g`` times
   ``min(max(mu_held, floor) / full, 1)`` (``threshold_friction_floor_g``,
   ``threshold_friction_full_g``), where ``mu_held`` is the filtered deceleration in g (the
-  one lambda1 reads), held at its peak and falling at most
-  ``threshold_friction_decay_g_per_s``.  Every wheel acceleration is a tyre torque
-  ``mu F_z r`` against the wheel's inertia, so on snow a wheel running past its peak
+  one lambda1 reads, so with lambda1's adaptation off -a is fixed too), held at its peak
+  and falling at most ``threshold_friction_decay_g_per_s``.  Every wheel acceleration is
+  a tyre torque ``mu F_z r`` against the wheel's inertia, so on snow a wheel running past its peak
   decelerates by a fraction of what it does on dry, and a fixed 1.6 g ended each
   reduction while the wheel still ran deeper (the front wheels cycled to slip 0.16-0.19
   against a peak at ~0.04 on R13-H's low surface).  The hold keeps -a where it was while
