@@ -27,8 +27,12 @@ def _sources():
 
 
 def test_no_product_or_test_file_names_a_path_outside_the_repository():
-    # a path that leaves the repository (../shared, /work/..., /home/...) or the team's shelf
-    bad = re.compile(r"(\.\./|/work/|/home/|/Users/|[A-Za-z]:\\\\|\bshared/)")
+    # a path that leaves the repository: a parent-directory hop, an absolute work or home
+    # folder (Linux, macOS, a Windows drive) or the team's reference shelf beside the clone.
+    # The fragments are joined here so that this guard does not itself spell such a path
+    outside = (r"\.\./", "/" + "work/", "/" + "home/", "/" + "Users/", r"[A-Za-z]:\\\\",
+               r"\bshared" + "/")
+    bad = re.compile("(" + "|".join(outside) + ")")
     hits = [f"{p.relative_to(REPO)}:{i}: {line.strip()}"
             for p in _sources() if p != Path(__file__)
             for i, line in enumerate(p.read_text(errors="replace").splitlines(), 1)
