@@ -565,10 +565,12 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
         mu_seen = min(max(-est[E_AX_FILT] / G, 0.0), 1.0)
     lam1 = max(ap[AP_SLIP_THRESHOLD] * mu_seen, min(ap[AP_SLIP_MIN], ap[AP_SLIP_THRESHOLD]))
     # -a scaled to the friction the car has shown (module docstring): the deceleration in
-    # g, held at its peak (1 until measured) and falling at most at the decay rate
+    # g, held at its peak (1 until measured) and falling at most at the decay rate, never
+    # below the floor (-a reads no lower); 0 in the state means not set yet, which a hold
+    # that fell to 0 after a stop would otherwise be read as (the floor is above 0)
     mu_held = est[E_MU_HOLD] if est[E_MU_HOLD] > 0.0 else 1.0
-    est[E_MU_HOLD] = max(mu_seen, mu_held - ap[AP_FRIC_DECAY] * dt_ecu)
-    dec_a *= min(max(est[E_MU_HOLD], ap[AP_FRIC_FLOOR]) / ap[AP_FRIC_FULL], 1.0)
+    est[E_MU_HOLD] = max(mu_seen, mu_held - ap[AP_FRIC_DECAY] * dt_ecu, ap[AP_FRIC_FLOOR])
+    dec_a *= min(est[E_MU_HOLD] / ap[AP_FRIC_FULL], 1.0)
     lam_trip = ap[AP_SLIP_TRIP] * lam1 if ap[AP_SLIP_TRIP] > 0.0 else 1e9
 
     k_p = dt_ecu / (ap[AP_P_MODEL_TAU] + dt_ecu)
