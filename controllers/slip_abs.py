@@ -264,7 +264,8 @@ SP_SIGMA_SLOPE = 72      # m per m/s^2 of deceleration, coded: its change with t
 SP_SEARCH_RELAX = 76     # the search reads the slip relaxed through this x the coded length
 SP_LEAD = 77             # the relaxed slip is led to the target at this x the slip loop's bandwidth
 SP_LEAD_MAX = 78         # ... with a command at most this x the target
-N_SLIP_PARAMS = 79
+SP_RELEASE_DECEL = 79    # m/s^2: a wheel past its target decelerating beyond this releases (0: off)
+N_SLIP_PARAMS = 80
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -320,6 +321,7 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "search_relaxation_factor": (SP_SEARCH_RELAX, 1.0, 0.0, 5.0),
     "relaxed_slip_lead_fraction": (SP_LEAD, 1.0, 0.0, 1.0),
     "relaxed_slip_lead_max": (SP_LEAD_MAX, 1.0, 1.0, 5.0),
+    "release_decel_g": (SP_RELEASE_DECEL, G, 0.0, 100.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -600,6 +602,12 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0):
     t_b = row[S_FORCE] * r + iw * ((1.0 - lam) * decel + v * u) / r
     p_raw = t_b / kb
     past_max = lam > sp[SP_RELEASE_MAX] and v > sp[SP_RELMAX_V]
+    # a wheel past its target diving faster than any tyre on the road it had could make
+    # it: that road has lost its grip (high -> low), release now, not when the slip
+    # reaches release_slip_max (the threshold ECU's release_decel_g, the same reasoning)
+    if sp[SP_RELEASE_DECEL] > 0.0 and v > sp[SP_RELMAX_V] and lam > row[S_LAM_CMD] \
+            and -row[S_ACC] > sp[SP_RELEASE_DECEL]:
+        past_max = True
     # at low speed the release reads the slow slip (climb_end_filter_ms): below ~15 km/h
     # the wheel rings on its tyre carcass at ~30 Hz by +-0.1 of kinematic slip (SUV tyre on
     # ice at 3 m/s, the targets ~0.006), every crest passed release_factor x target, and each

@@ -495,6 +495,24 @@ def test_above_50_kmh_a_slip_past_0_3_releases_outright_and_marks_the_centre():
             assert p > 10e5 and row[sa.S_LAM_PAST] == sp[sa.SP_LAM_MAX]
 
 
+def test_above_50_kmh_a_wheel_past_its_target_diving_beyond_20_g_releases_outright():
+    # a high -> low change: the wheel dives at 35-57 g while its slip is still 0.12, far
+    # below release_slip_max (0.3); the threshold ECU's 20 g, the same reasoning
+    sp, r, iw, kb = _coded_wheel()
+    assert sp[sa.SP_RELEASE_DECEL] == pytest.approx(20.0 * sa.G)
+    for v, lam, acc_g, released in ((20.0, 0.12, -25.0, True),     # 72 km/h, diving
+                                    (20.0, 0.12, -15.0, False),    # below 20 g
+                                    (20.0, 0.07, -25.0, False),    # not past the target
+                                    (10.0, 0.12, -25.0, False)):   # 36 km/h: slip alone
+        row = _regulated_row(sp, 0.09, force=3000.0, p_f=60e5)
+        row[sa.S_ACC] = acc_g * sa.G
+        p = sa._regulate(row, lam, v, 8.0, 150e5, kb, r, iw, sp, 0.005)
+        if released:
+            assert p == 0.0 and row[sa.S_LAM_PAST] == 0.09      # outright, past its peak
+        else:
+            assert p > 10e5 and row[sa.S_LAM_PAST] == sp[sa.SP_LAM_MAX]
+
+
 def test_speed_estimate_comes_down_to_a_wheel_that_rolls_free():
     # the estimate 3 % above four wheels at 10 m/s with their targets at 0.005: every
     # slip reads 0.03, every reference goes to p_min, and the estimate falls only as fast
