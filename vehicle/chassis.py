@@ -68,8 +68,9 @@ more deflection than friction can.  The damper sits in the carcass, in series
 with the contact patch, so spring and damper together never push the road
 harder than the patch's friction ellipse (:func:`_add_carcass_damping`): no
 wheel force exceeds the tyre's peak friction at any speed, standstill included.
-Optionally (``carcass_damping_residual_long_s`` ``d`` in the vehicle file, 0 when left
-out) a second longitudinal damper acts at every speed, proportional to the carcass
+With ``carcass_damping_residual_long_s`` ``d`` in the vehicle file (0.002 s in
+``bev_midsize.yaml``, MF-Swift's public value; 0 when left out) a second longitudinal
+damper acts at every speed, proportional to the carcass
 stiffness as MF-Swift's residual damping (``DAMP_RESIDUAL``) is: a Kelvin-Voigt carcass
 whose deflection is the force it carries, ``Fx = F_MF(kappa) + d (dF_MF/dkappa)
 dkappa/dt`` (the tangent stiffness, by a difference of ``_DKAPPA``).  In the adhesion

@@ -75,7 +75,7 @@ VEHICLE_RANGES: dict[str, tuple[float, float, str]] = {
                                         "speed, MF-Swift's DAMP_RESIDUAL (0.002 s in public "
                                         "MF 6.x parameter sets); 0.01 s adds d R^2 Kx / "
                                         "(I_w sigma) <= ~400 1/s, inside RK4 at 1 ms "
-                                        "[0: left out]"),
+                                        "[0.002 in bev_midsize; 0 when left out]"),
     "relaxation_length_min_m": (0.035, 0.5, "slip relaxation V/sigma at 300 km/h inside "
                                 "RK4 at 1 ms: sigma >= 83.3 x 1e-3 / 2.5 = 0.033 m [0.05]"),
     "steering_ratio": (8.0, 30.0, "steering-wheel / road-wheel angle: 14-18 on cars, ~10 "

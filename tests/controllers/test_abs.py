@@ -442,7 +442,9 @@ def test_on_glare_ice_a_wheel_deep_in_slip_at_the_lower_floor_is_released(tmp_pa
         tr = simulate(dataclasses.replace(sc, abs_params=str(params))).trace
         locks[release] = longest_lock(tr)
         deep[release] = np.sum(-tr["slip_FL"] > 0.3) * (tr["t_s"][1] - tr["t_s"][0])
-    assert locks[True] <= 0.2 and locks[False] > 0.3     # measured 0.14 s and 0.43 s
+    # measured 0.21 s and 0.80 s (on the car without its residual carcass damper 0.14 s and
+    # 0.43 s); mu 0.05 lies below the catalogue, where R13-H's brief lock is not judged
+    assert locks[True] <= 0.25 and locks[False] > 0.5
     assert deep[True] < 0.75 * deep[False]               # beyond slip 0.3: 2.3 s and 3.6 s
 
 

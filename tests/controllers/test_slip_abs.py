@@ -253,17 +253,24 @@ def test_first_climb_rises_in_log_pressure_by_the_log_slip_shortfall_until_reach
     assert sa._climb(row, 0.02, sp, dt) == 0.0          # after a release: the regulator alone
 
 
-def test_carcass_ringing_does_not_end_the_first_climb_of_a_15_kmh_stop(tmp_path):
+def test_carcass_ringing_does_not_end_the_first_climb_of_a_15_kmh_stop(tmp_path,
+                                                                      undamped_car):
     # from 15 km/h the wheel rings on the tyre carcass at ~28 Hz after the pads touch, by
     # +-0.15 of kinematic slip while the tyre slips 0.02: judged on the regulator's 10 ms
-    # slip a crest ended the climb at contact and the stop wasted a third of the road
-    u_on, res = _utilisation(_scenario(15, 1.0))
+    # slip a crest ended the climb at contact and the stop wasted a third of the road.
+    # The residual carcass damper takes most of that ringing out; without it (a tyre whose
+    # data carry none) the slow-filtered end is what holds the climb
     off = tmp_path / "end_on_fast_slip.yaml"
     text = sa.SLIP_ABS_FILE.read_text()
     off.write_text(text.replace("climb_end_filter_ms: 50.0", "climb_end_filter_ms: 0.0"))
     assert "climb_end_filter_ms: 0.0" in off.read_text()
-    u_off, _ = _utilisation(dataclasses.replace(_scenario(15, 1.0), abs_params=str(off)))
+    bare = dataclasses.replace(_scenario(15, 1.0), vehicle=undamped_car())
+    u_on, _ = _utilisation(bare)
+    u_off, _ = _utilisation(dataclasses.replace(bare, abs_params=str(off)))
     assert u_on >= 0.65 and u_off <= 0.60                 # measured 0.70 and 0.52
+    u_on, res = _utilisation(_scenario(15, 1.0))
+    u_off, _ = _utilisation(dataclasses.replace(_scenario(15, 1.0), abs_params=str(off)))
+    assert u_on >= 0.75 and u_on > u_off                  # measured 0.79 and 0.73
     tr = res.trace
     for c in CORNERS:
         assert metrics.wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"],
@@ -543,12 +550,18 @@ def test_speed_estimate_comes_down_to_a_wheel_that_rolls_free():
     (30, 1.0, "friction_floor_factor", 0.95, 0.94),      # measured 0.955 and 0.931
     (30, 0.1, "friction_cap_factor", 0.90, 0.85),        # measured 0.963 and 0.799
 ])
-def test_friction_bounds_use_the_road_in_short_stops(tmp_path, kmh, mu, key, on_min, off_max):
+def test_friction_bounds_use_the_road_in_short_stops(tmp_path, undamped_car, kmh, mu, key,
+                                                    on_min, off_max):
+    # what each bound buys is measured on the car without its residual carcass damper
+    # (the figures beside the cases); on the shipped car it must meet the same bar
+    off = _variant(tmp_path, "off", **{key: 0.0})
+    bare = dataclasses.replace(_scenario(kmh, mu), vehicle=undamped_car())
+    u_on, _ = _utilisation(bare)
+    u_off, _ = _utilisation(dataclasses.replace(bare, abs_params=off))
+    assert u_on >= on_min and u_off <= off_max
     sc = _scenario(kmh, mu)
     u_on, res = _utilisation(sc)
-    off = _variant(tmp_path, "off", **{key: 0.0})
-    u_off, _ = _utilisation(dataclasses.replace(sc, abs_params=off))
-    assert u_on >= on_min and u_off <= off_max
+    assert u_on >= on_min                                # measured 0.952 and 0.966
     tr = res.trace
     for c in CORNERS:
         assert metrics.wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"],
@@ -647,29 +660,41 @@ def test_the_search_reads_the_slip_the_tyre_has_relaxed_to():
 
 
 def test_reading_the_relaxed_slip_keeps_the_peak_with_the_tyres_own_relaxation(tmp_path,
-                                                                                suv_car):
+                                                                                suv_car,
+                                                                                undamped_car):
     # the SUV file with its own relaxation lengths (0.63 m at the front at rest), dry, from
     # 52 km/h: the force lags the dither's slip by ~0.04 s, the half periods are 0.07 s, so
     # against the slip itself the force's elasticity read too low and the search held the
     # centre down the linear part of the curve (0.782 of the ideal)
+    # (measured on the car without its residual carcass damper; with it, the search holds
+    # the peak either way, 0.949 and 0.945, and reading the relaxed slip must not cost)
     tyre, car = suv_car
-    sc = dataclasses.replace(_scenario(52, 1.0, relaxation_scale=1.0), tyre_file=tyre,
-                             vehicle=car)
-    u_on, _ = _utilisation(sc)
     off = _variant(tmp_path, "no_relax", search_relaxation_factor=0.0)
-    u_off, _ = _utilisation(dataclasses.replace(sc, abs_params=off))
-    assert u_on >= 0.90 and u_off < 0.85                # measured 0.939 and 0.782
+    u = {}
+    for vehicle in (undamped_car(keep_radius=False), car):
+        sc = dataclasses.replace(_scenario(52, 1.0, relaxation_scale=1.0), tyre_file=tyre,
+                                 vehicle=vehicle)
+        u[vehicle] = (_utilisation(sc)[0],
+                      _utilisation(dataclasses.replace(sc, abs_params=off))[0])
+    (bare_on, bare_off), (on, no_relax) = u.values()
+    assert bare_on >= 0.90 and bare_off < 0.85          # measured 0.939 and 0.782
+    assert on >= 0.94 and on >= no_relax - 0.005        # measured 0.949 and 0.945
 
 
-def test_leading_the_relaxed_slip_shortens_a_stop_on_the_tyres_own_relaxation(tmp_path):
+def test_leading_the_relaxed_slip_shortens_a_stop_on_the_tyres_own_relaxation(tmp_path,
+                                                                              undamped_car):
     # the Sedan file's own relaxation length (1.16 m at the front at rest), dry, 40 km/h:
     # the force followed the regulated slip at v / sigma ~ 8 /s, and the wheels used 0.866
-    # of the ideal; led to the target at half the loop's bandwidth, 0.932
-    sc = _scenario(40, 1.0, relaxation_scale=1.0)
-    u_on, _ = _utilisation(sc)
+    # of the ideal; led to the target at half the loop's bandwidth, 0.932 (on the car
+    # without its residual carcass damper; with it 0.951 and 0.968)
     off = _variant(tmp_path, "no_lead", relaxed_slip_lead_fraction=0.0)
-    u_off, _ = _utilisation(dataclasses.replace(sc, abs_params=off))
-    assert u_on >= 0.90 and u_off < 0.90                # measured 0.932 and 0.866
+    for vehicle, on_min, off_max in ((undamped_car(), 0.90, 0.90), (None, 0.95, 0.96)):
+        sc = _scenario(40, 1.0, relaxation_scale=1.0)
+        if vehicle is not None:
+            sc = dataclasses.replace(sc, vehicle=vehicle)
+        u_on, _ = _utilisation(sc)
+        u_off, _ = _utilisation(dataclasses.replace(sc, abs_params=off))
+        assert u_on >= on_min and u_off < off_max       # measured 0.932 and 0.866
 
 
 def test_free_rolling_rule_ignores_a_locked_wheel():

@@ -80,8 +80,10 @@ def test_catalogue_runs_on_another_vehicle_file_and_refuses_a_bad_one(tmp_path, 
     from vehicle.parameters import vehicle_path
 
     car = tmp_path / "car.yaml"
-    car.write_text(vehicle_path("bev_midsize").read_text()
-                   + "carcass_damping_residual_long_s: 0.002\n")
+    shipped = vehicle_path("bev_midsize").read_text()
+    assert "\ncarcass_damping_residual_long_s: 0.002\n" in shipped
+    car.write_text(shipped.replace("\ncarcass_damping_residual_long_s: 0.002\n",
+                                   "\ncarcass_damping_residual_long_s: 0.0\n"))
     out = tmp_path / "out"
     assert cli.main(["catalogue", "--vehicle", str(car), "--out", str(out), "--subset",
                      "fast", "--workers", "1", "--no-plots"]) == 0
@@ -298,13 +300,22 @@ def test_slip_abs_z_al_holds_wherever_the_stop_starts(surface):
     # meets the 45 km/h mark at other phases. Each z_AL is within 5 % of the tyre-limited
     # ideal's over the same band (every wheel at its own peak, vehicle/ideal_stop.py: the
     # road's physics, not the ECU), and the three within 2 % of each other. Measured
-    # 2026-12-12: 0.975-0.977 of the ideal on the high surface, 0.991-0.999 on the low.
-    # The threshold ECU fails both on the high surface (0.918 / 0.804 / 0.922: whether its
-    # first application's -a trips before the front wheel runs past its peak), which is
-    # why its epsilon of 0.84 is one draw of 0.83-0.99 over 52-60 km/h (README)
+    # 2026-12-13 (the car with its residual carcass damper): 0.976-0.984 of the ideal on the
+    # high surface, 0.984-0.993 on the low
     share = [_z_al_share(surface, v0, "slip")[0] for v0 in (52.0, 55.0, 58.0)]
     assert min(share) >= 0.95, share
     assert max(share) / min(share) - 1.0 <= 0.02, share
+
+
+def test_threshold_abs_z_al_on_the_high_surface_holds_wherever_the_stop_starts():
+    # the same with the threshold ECU on the high surface. Without the car's residual
+    # carcass damper it was bimodal, 0.918 / 0.801 / 0.922 of the ideal from 52 / 55 / 58
+    # km/h (epsilon 0.84 from 55 km/h): the wheel's ringing on its carcass after the first
+    # release read as a lock at 29 bar. Measured with it: 0.928 / 0.938 / 0.965 (epsilon
+    # 0.974-1.015 from 52-60 km/h, README)
+    share = [_z_al_share("high", v0, "threshold")[0] for v0 in (52.0, 55.0, 58.0)]
+    assert min(share) >= 0.90, share
+    assert max(share) / min(share) - 1.0 <= 0.05, share
 
 
 def test_threshold_abs_on_the_low_surface_turns_back_near_the_peak(tmp_path):

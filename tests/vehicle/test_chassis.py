@@ -396,8 +396,12 @@ def test_residual_carcass_damping_keeps_the_energy_balance_and_is_off_when_left_
                      brake_torque=LOCKING, v0=30 / 3.6, t_end=3.0) for d in (0.0, 0.002)]
     assert slow[0].locked[slow[0].vx < 7.0].all() and slow[1].locked[slow[1].vx < 7.0].all()
     assert slow[1].distance[-1] == pytest.approx(slow[0].distance[-1], rel=0.01)
-    # the shipped car leaves it out: 0, the model as calibrated, bit for bit
-    assert "carcass_damping_residual_long_s" not in bev
-    off = simulate(dict(bev, carcass_damping_residual_long_s=0.0), sedan_tir,
-                   brake_torque=LOCKING, v0=V130, t_end=7.5)
-    np.testing.assert_array_equal(off.vx, stop_locking.vx)
+    # the shipped car carries MF-Swift's public 0.002 s; a vehicle file that leaves the key
+    # out gets 0, bit for bit as one that writes 0.0
+    assert bev["carcass_damping_residual_long_s"] == 0.002
+    np.testing.assert_array_equal(res.vx, stop_locking.vx)
+    left_out = {k: x for k, x in bev.items() if k != "carcass_damping_residual_long_s"}
+    runs = [simulate(car, sedan_tir, brake_torque=LOCKING, v0=30 / 3.6, t_end=3.0)
+            for car in (left_out, dict(bev, carcass_damping_residual_long_s=0.0))]
+    np.testing.assert_array_equal(runs[0].vx, runs[1].vx)
+    np.testing.assert_array_equal(runs[0].vx, slow[0].vx)

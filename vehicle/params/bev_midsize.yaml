@@ -42,9 +42,11 @@ low_speed_blend_m_s: 1.0         # carcass damping fades in below this speed (TN
 # ~114 kN/m against a quarter car of ~550 kg: 0.5 x 2 sqrt(114e3 x 550) ~ 8 kN s/m.
 carcass_damping_long_N_s_per_m: 8000.0
 carcass_damping_lat_N_s_per_m: 8000.0
-# carcass_damping_residual_long_s: left out (0): no carcass damper above low_speed_blend.
-# MF-Swift's DAMP_RESIDUAL of the public MF 6.x sets is 0.002 s; its effect on every ECU
-# figure is measured in README.md, "The residual carcass damper"
+# Residual carcass damping at every speed, damper / carcass stiffness (vehicle.chassis):
+# MF-Swift's DAMP_RESIDUAL, 0.002 s in the public MF 6.x parameter sets (the PAC2002 .tir
+# files carry none). Without it the wheel rings on its carcass at 12-27 Hz, damped only
+# by the slip; README.md, "The residual carcass damper".
+carcass_damping_residual_long_s: 0.002
 relaxation_length_min_m: 0.05    # floor on sigma: keeps the slip ODE finite near lift-off (Fz -> 0)
 # Steering (vehicle.chassis, "Steering"):
 steering_ratio: 15.0             # steering-wheel / road-wheel angle; passenger cars 14-18 (Gillespie, Fundamentals of Vehicle Dynamics, 1992, ch. 8); mid value
