@@ -65,10 +65,13 @@ _SCHEMA = {
     "pad_contact_pressure_bar": (BP_P_FLOOR, 1e5, 0.0, 20.0),
     "lost_corner_motor_backup": (BP_BACKUP, 1.0, 0.0, 1.0),
 }
-#: a wheel that slips this much is past its tyre's friction peak: the backup motor, whose
-#: torque the partner wheel of its axle carries too, ramps out when the partner (under its
-#: own ABS) slips beyond it
-BACKUP_PARTNER_SLIP_MAX = 0.2
+#: a wheel that slips this much is diving into lock: the backup motor, whose torque the
+#: partner wheel of its axle carries too, ramps out when the partner (under its own ABS)
+#: slips beyond it. The threshold ECU's deep_slip (controllers/params/abs.yaml), 0.3: its
+#: cycles on packed snow take a wheel to 0.15-0.21, and at 0.2 the backup ramped out at
+#: most of them and came back at 3 kN m/s (FL lost on mu 0.3: 67 % of the intact MFDD,
+#: lane 0.35 m; at 0.3: 91 %, 0.20 m). The dry fault catalogue: MFDD unchanged
+BACKUP_PARTNER_SLIP_MAX = 0.3
 
 
 def load_blending_params(wheel_radius_m: float, enabled: bool = True,

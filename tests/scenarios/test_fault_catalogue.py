@@ -164,6 +164,8 @@ def test_on_packed_snow_a_lost_front_corner_keeps_the_lane_with_the_friction_it_
     intact = simulate(scenario_from_dict(d, source=BASE)).summary()
     d["faults"] = [{"corner": "FL", "kind": "motor_open"}]
     s = simulate(scenario_from_dict(d, source=BASE)).summary()
-    # the allocation's dry prior would spin the car out of its lane (README: 8.4 m)
-    assert s["max_lateral_deviation_m"] <= 0.5 and s["max_heading_error_deg"] < 5.0
-    assert s["mfdd_mps2"] >= 0.5 * intact["mfdd_mps2"]   # measured 63 %
+    # the allocation's dry prior would spin the car out of its lane (README: 8.4 m). The
+    # front motor backs the lost wheel: measured 91 % of the intact MFDD at 0.20 m (with the
+    # backup ramping out at every ABS cycle of the partner past slip 0.2: 67 % at 0.35 m)
+    assert s["max_lateral_deviation_m"] <= 0.3 and s["max_heading_error_deg"] < 5.0
+    assert s["mfdd_mps2"] >= 0.85 * intact["mfdd_mps2"]
