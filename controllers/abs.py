@@ -83,6 +83,10 @@ quarter-car rig of the tests, which checks the fixed-rate cycle above):
   against a peak at ~0.04 on R13-H's low surface).  The hold keeps -a where it was while
   the car's deceleration dips in a release (followed at once, a rear wheel entering the
   low surface of the 40 km/h high -> low test missed its outright release and locked);
+  with ``release_scales_with_friction`` the outright release's trigger
+  (``release_decel_g``) and its end (``release_until_bar``) scale by the same factor, for
+  the same reason: on ice no tyre dives a wheel at 20 g, and 15 bar is far above its lock
+  pressure;
 - the slip is computed from a low-passed wheel speed (``slip_filter_ms``: the 14-DoF wheel
   rings on its carcass at ~30 Hz at low speed);
 - a wheel beyond ``deep_slip`` is dumped ``deep_reduce_factor`` times faster and kept in
@@ -227,7 +231,8 @@ AP_DEEP_RELEASE = 41     # s deep in slip at p_min_deep before an outright relea
 AP_FRIC_FLOOR = 42       # g: -a scales with the friction the car has shown down to this
 AP_FRIC_FULL = 43        # g: ... and is the file's value from this friction up
 AP_FRIC_DECAY = 44       # g/s: the held friction falls at most this fast
-N_ABS_PARAMS = 45
+AP_REL_FRIC = 45         # 1: the outright release's trigger and end scale as -a does
+N_ABS_PARAMS = 46
 
 _DEEP_FLOOR_S = 0.08      # s deep in slip at p_min before the floor gives way to p_min_deep
 
@@ -270,6 +275,7 @@ _ABS_SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "p_min_deep_slip_bar": (AP_P_MIN_DEEP, 1e5, 0.0, 50.0),
     "first_apply_lead_rel": (AP_FIRST_LEAD_REL, 1.0, 0.0, 10.0),
     "release_decel_g": (AP_RELEASE_DECEL, G, 0.0, 100.0),
+    "release_scales_with_friction": (AP_REL_FRIC, 1.0, 0.0, 1.0),
     "release_until_bar": (AP_RELEASE_UNTIL, 1e5, 0.0, 50.0),
     "release_until_fraction": (AP_RELEASE_FRAC, 1.0, 0.0, 1.0),
     "first_release_fraction": (AP_FIRST_DROP, 1.0, 0.0, 1.0),
@@ -320,6 +326,7 @@ _ABS_WHY: dict[str, str] = {
     "p_min_deep_slip_bar": "pads kept on the disc: a few bar or less",
     "first_apply_lead_rel": "0 = a fixed lead; up to 10 times the pressure already held",
     "release_decel_g": "0 = off; a wheel deceleration no car reaches, a few g or more",
+    "release_scales_with_friction": "0 = fixed; 1 = scaled as -a is",
     "release_until_bar": "pads kept near the disc: a few bar",
     "release_until_fraction": "a fraction of the lock pressure, 0-1",
     "first_release_fraction": "a fraction of the first lock pressure; 1 = no step",
@@ -570,7 +577,9 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
     # that fell to 0 after a stop would otherwise be read as (the floor is above 0)
     mu_held = est[E_MU_HOLD] if est[E_MU_HOLD] > 0.0 else 1.0
     est[E_MU_HOLD] = max(mu_seen, mu_held - ap[AP_FRIC_DECAY] * dt_ecu, ap[AP_FRIC_FLOOR])
-    dec_a *= min(est[E_MU_HOLD] / ap[AP_FRIC_FULL], 1.0)
+    f_mu = min(est[E_MU_HOLD] / ap[AP_FRIC_FULL], 1.0)
+    dec_a *= f_mu
+    f_rel = f_mu if ap[AP_REL_FRIC] > 0.0 else 1.0
     lam_trip = ap[AP_SLIP_TRIP] * lam1 if ap[AP_SLIP_TRIP] > 0.0 else 1e9
 
     k_p = dt_ecu / (ap[AP_P_MODEL_TAU] + dt_ecu)
@@ -734,9 +743,10 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
         # dropped, or the first application overshot) is released outright: a reference of
         # 0 sends the DEHB's screw back at full speed instead of the slow approach to p_min,
         # until the measured pressure is down to release_until
-        if ph == PH_REDUCE and ap[AP_RELEASE_DECEL] > 0.0 and a_w < -ap[AP_RELEASE_DECEL]:
+        if ph == PH_REDUCE and ap[AP_RELEASE_DECEL] > 0.0 \
+                and a_w < -ap[AP_RELEASE_DECEL] * f_rel:
             row[S_RELEASE] = 1.0
-        if ph != PH_REDUCE or row[S_P_MEAS] <= max(ap[AP_RELEASE_UNTIL],
+        if ph != PH_REDUCE or row[S_P_MEAS] <= max(ap[AP_RELEASE_UNTIL] * f_rel,
                                                    ap[AP_RELEASE_FRAC] * row[S_P_LOCK]):
             row[S_RELEASE] = 0.0
         if row[S_RELEASE] > 0.5:

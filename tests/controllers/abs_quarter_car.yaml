@@ -55,6 +55,7 @@ p_min_deep_slip_bar: 0.0
 deep_slip_release_ms: 0.0
 first_apply_lead_rel: 0.0
 release_decel_g: 0.0
+release_scales_with_friction: 0.0  # off, as the release it scales (release_decel_g 0) and -a (threshold_friction_* 1.0)
 release_until_bar: 3.0
 release_until_fraction: 0.0
 first_release_fraction: 1.0

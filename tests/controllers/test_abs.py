@@ -448,6 +448,36 @@ def test_on_glare_ice_a_wheel_deep_in_slip_at_the_lower_floor_is_released(tmp_pa
     assert deep[True] < 0.75 * deep[False]               # beyond slip 0.3: 2.3 s and 3.6 s
 
 
+
+def test_on_ice_the_outright_release_scales_with_the_friction_as_minus_a_does(tmp_path,
+                                                                               suv_car):
+    # the SUV file (a tyre the ECU was not tuned on) on ice from 50 km/h: its first
+    # application overshoots to ~13 bar against a lock pressure of ~3-5 bar, and the
+    # reduction's slow approach to p_min left the wheel deep in slip. With the release's
+    # 20 g and 15 bar scaled by min(mu_held / 0.8, 1) (on ice ~0.125: 2.5 g, 1.9 bar) the
+    # wheel is released outright; fixed, the stop used 0.520 of the ideal, scaled 0.676
+    import dataclasses
+
+    from scenarios import metrics
+    from scenarios.closed_loop import simulate
+    from scenarios.schema import RoadSegment, default_scenario_path, load_scenario
+    from vehicle.ideal_stop import tyre_limited_stop
+
+    tyre, car = suv_car
+    base = load_scenario(default_scenario_path())
+    sc = dataclasses.replace(base, v0=50 / 3.6, mu_scale=1.0, lmuv=0.15, tyre_file=tyre,
+                             vehicle=car, segments=(RoadSegment(0.0, 0.1, 0.1),),
+                             abs_type="threshold", t_end=30.0)
+    fixed = _edited(tmp_path, "release_scales_with_friction", "0.0")
+    u = {}
+    for params in ("default", str(fixed)):
+        res = simulate(dataclasses.replace(sc, abs_params=params))
+        tr = res.trace
+        mfdd = metrics.mfdd_r13(tr["t_s"], tr["x_m"], tr["vx_mps"], sc.v0)
+        u[params] = mfdd / tyre_limited_stop(res.prepared["pv"], [0.1] * 4, sc.v0)["mfdd_mps2"]
+        assert res.summary()["stopped"]
+    assert u["default"] >= 0.62 and u[str(fixed)] <= 0.56, u
+
 if __name__ == "__main__":
     for case, figures in summary().items():
         print(f"== {case}")
