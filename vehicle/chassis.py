@@ -227,8 +227,8 @@ VEHICLE_KEYS = (
     "carcass_damping_lat_N_s_per_m", "relaxation_length_min_m",
     "steering_ratio", "ackermann_fraction", "carcass_damping_residual_long_s",
 )
-#: keys a vehicle file may leave out: then they come from the tyre file
-#: (:func:`tyre_geometry`)
+#: keys a vehicle file may leave out: the rolling radius and vertical stiffness then come
+#: from the tyre file (:func:`tyre_geometry`), the others from :data:`VEHICLE_DEFAULTS`
 VEHICLE_OPTIONAL_KEYS = ("rolling_radius_m", "tyre_vertical_stiffness_N_per_m",
                          "carcass_damping_residual_long_s")
 #: optional keys that do not come from the tyre file, and their value when left out

@@ -182,9 +182,10 @@ def load_vehicle(name_or_path="bev_midsize") -> dict:
     traction motors' section, :func:`vehicle.powertrain.load_powertrain`); unknown or
     missing keys, non-numbers, values outside :data:`VEHICLE_RANGES` and the combinations
     of :func:`check_vehicle` raise :class:`~dehb_io.InputError`.  The keys in
-    :data:`vehicle.chassis.VEHICLE_OPTIONAL_KEYS` (rolling radius, tyre vertical
-    stiffness) may be left out: the tyre file then gives them (checked with the tyre by
-    :func:`check_vehicle_tyre`).
+    :data:`vehicle.chassis.VEHICLE_OPTIONAL_KEYS` may be left out: the tyre file then gives
+    the rolling radius and the tyre vertical stiffness (checked with the tyre by
+    :func:`check_vehicle_tyre`), and the residual carcass damping is 0
+    (:data:`vehicle.chassis.VEHICLE_DEFAULTS`).
     """
     path = vehicle_path(name_or_path)
     data = dict(require_mapping(read_yaml(path), path))
