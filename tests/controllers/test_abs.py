@@ -448,7 +448,6 @@ def test_on_glare_ice_a_wheel_deep_in_slip_at_the_lower_floor_is_released(tmp_pa
     assert deep[True] < 0.75 * deep[False]               # beyond slip 0.3: 2.3 s and 3.6 s
 
 
-
 def test_on_ice_the_outright_release_scales_with_the_friction_as_minus_a_does(tmp_path,
                                                                                suv_car):
     # the SUV file (a tyre the ECU was not tuned on) on ice from 50 km/h: its first
@@ -477,6 +476,7 @@ def test_on_ice_the_outright_release_scales_with_the_friction_as_minus_a_does(tm
         u[params] = mfdd / tyre_limited_stop(res.prepared["pv"], [0.1] * 4, sc.v0)["mfdd_mps2"]
         assert res.summary()["stopped"]
     assert u["default"] >= 0.62 and u[str(fixed)] <= 0.56, u
+
 
 if __name__ == "__main__":
     for case, figures in summary().items():

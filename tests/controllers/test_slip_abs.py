@@ -670,13 +670,13 @@ def test_reading_the_relaxed_slip_keeps_the_peak_with_the_tyres_own_relaxation(t
     # the peak either way, 0.949 and 0.945, and reading the relaxed slip must not cost)
     tyre, car = suv_car
     off = _variant(tmp_path, "no_relax", search_relaxation_factor=0.0)
-    u = {}
+    u = []
     for vehicle in (undamped_car(keep_radius=False), car):
         sc = dataclasses.replace(_scenario(52, 1.0, relaxation_scale=1.0), tyre_file=tyre,
                                  vehicle=vehicle)
-        u[vehicle] = (_utilisation(sc)[0],
-                      _utilisation(dataclasses.replace(sc, abs_params=off))[0])
-    (bare_on, bare_off), (on, no_relax) = u.values()
+        u.append((_utilisation(sc)[0],
+                  _utilisation(dataclasses.replace(sc, abs_params=off))[0]))
+    (bare_on, bare_off), (on, no_relax) = u
     assert bare_on >= 0.90 and bare_off < 0.85          # measured 0.939 and 0.782
     assert on >= 0.94 and on >= no_relax - 0.005        # measured 0.949 and 0.945
 
