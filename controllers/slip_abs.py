@@ -82,7 +82,11 @@ Per ECU cycle and wheel
    loop's bandwidth, the command leads the relaxed slip to the target (a cascade, the
    outer loop at half the inner one's bandwidth):
    ``lambda_cmd + (k w_c sigma / v - 1)(lambda_cmd - kappa)``, ``kappa`` the relaxed slip,
-   at most ``relaxed_slip_lead_max`` times the target.
+   at most ``relaxed_slip_lead_max`` times the target.  A wheel past its command with its
+   slip still rising is regulated on the slip ``slip_rate_lead_ms`` ahead (derivative
+   action on the measurement, one-sided): the pressure turns round before the loop's lag
+   lets it run past the peak (off in the shipped file, 0: its costs on the coded tyre are in
+   ``controllers/params/slip_abs.yaml``).
 5. **First application**: the driver's demand passes at the actuator's full rate until the
    predicted slip ``lambda + t_pred dlambda/dt`` reaches the target; then the regulator
    takes over from the pressure reached (no step).  At low speed that hand-over comes at
@@ -265,7 +269,8 @@ SP_SEARCH_RELAX = 76     # the search reads the slip relaxed through this x the 
 SP_LEAD = 77             # the relaxed slip is led to the target at this x the slip loop's bandwidth
 SP_LEAD_MAX = 78         # ... with a command at most this x the target
 SP_RELEASE_DECEL = 79    # m/s^2: a wheel past its target decelerating beyond this releases (0: off)
-N_SLIP_PARAMS = 80
+SP_RATE_LEAD = 80        # s: a wheel diving past its command is regulated this far ahead
+N_SLIP_PARAMS = 81
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -322,6 +327,7 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "relaxed_slip_lead_fraction": (SP_LEAD, 1.0, 0.0, 1.0),
     "relaxed_slip_lead_max": (SP_LEAD_MAX, 1.0, 1.0, 5.0),
     "release_decel_g": (SP_RELEASE_DECEL, G, 0.0, 100.0),
+    "slip_rate_lead_ms": (SP_RATE_LEAD, 1e-3, 0.0, 200.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -561,7 +567,7 @@ def _climb(row, lam, sp, dt_ecu):
 
 
 @njit(cache=True)
-def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0):
+def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0, lam_dot=0.0):
     """Pressure reference that makes the wheel slip follow ``S_LAM_CMD`` (step 4).
 
     ``T_b = F R + I_w ((1 - lambda) a + v u) / R`` with the measured tyre force ``F`` and
@@ -588,7 +594,17 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0):
     target at ``relaxed_slip_lead_fraction`` of ``w_c`` (an outer loop at half the inner
     one's bandwidth is damped at ~0.7):
     ``lambda_cmd + (k w_c sigma / v - 1)(lambda_cmd - kappa)``, where that factor is
-    positive, between the target and ``relaxed_slip_lead_max`` times it."""
+    positive, between the target and ``relaxed_slip_lead_max`` times it.
+
+    A wheel past its command whose slip still rises (``lam_dot`` > 0, the slip rate from
+    the filtered wheel acceleration) is regulated on ``lambda + t_lead dlambda/dt``
+    (``slip_rate_lead_ms``): ``u = w_c (e - t_lead dlambda/dt) + int``.  The inversion
+    cancels the tyre force with the corner's ~25 ms and the filters' ~20 ms of lag, and
+    past the peak of a steep curve the wheel's open-loop pole ``-dF/dlambda R^2 / (I_w v)``
+    (~24 /s for the SUV file on snow at 8 m/s) outruns it: the slip ran from the target to
+    0.3-0.4 in 60-80 ms, a release, and 0.3-0.5 s to rebuild.  One-sided, so the dither's
+    steps and a wheel coming back to its target are left alone.  0 (the shipped value):
+    off, ``u`` bit for bit as without it."""
     w_c = sp[SP_W_C]
     if sp[SP_AUTH] > 0.0:
         w_c = min(max(w_c, sp[SP_AUTH] * row[S_P_F] * kb * r / (iw * v)),
@@ -598,7 +614,12 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0):
     if sigma > 0.0 and lead > 0.0:
         cmd = min(max(cmd + lead * (cmd - row[S_LAM_RELAX]), cmd), sp[SP_LEAD_MAX] * cmd)
     err = cmd - lam
-    u = w_c * err + row[S_INT]
+    # a wheel past its command whose slip still rises is diving: the regulator acts on the
+    # slip one lead ahead, lambda + t_lead dlambda/dt, so the pressure turns round before
+    # the corner's lag lets the wheel run past its peak (derivative action on the
+    # measurement, one-sided: the dither's steps and a wheel coming back are left alone)
+    dive = lam_dot if (lam_dot > 0.0 and lam > cmd) else 0.0
+    u = w_c * (err - sp[SP_RATE_LEAD] * dive) + row[S_INT]
     t_b = row[S_FORCE] * r + iw * ((1.0 - lam) * decel + v * u) / r
     p_raw = t_b / kb
     past_max = lam > sp[SP_RELEASE_MAX] and v > sp[SP_RELMAX_V]
@@ -868,7 +889,7 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
             row[S_LAM_CMD] = row[S_LAM_C] * (1.0 + sp[SP_DITHER] * row[S_DSIGN])
             # -- slip regulation: the wheel-spin equation inverted (see step 4), at the
             # speed of this wheel's hub, the one its slip is taken against --
-            p = _regulate(row, lam, v_hub, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma)
+            p = _regulate(row, lam, v_hub, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma, lam_dot)
         row[S_P_OWN] = p
         if p > cap:
             # held below its own reference: its slip integral waits (no wind-up)
