@@ -85,8 +85,9 @@ Per ECU cycle and wheel
    at most ``relaxed_slip_lead_max`` times the target.  A wheel past its command with its
    slip still rising is regulated on the slip ``slip_rate_lead_ms`` ahead (derivative
    action on the measurement, one-sided): the pressure turns round before the loop's lag
-   lets it run past the peak (off in the shipped file, 0: its costs on the coded tyre are in
-   ``controllers/params/slip_abs.yaml``).
+   lets it run past the peak; only once the slip one lead ahead is beyond
+   ``friction_cap_slip_ratio`` times the command and the slow slip is past it, so the
+   dither's steps and the carcass's ringing do not set it off.
 5. **First application**: the driver's demand passes at the actuator's full rate until the
    predicted slip ``lambda + t_pred dlambda/dt`` reaches the target; then the regulator
    takes over from the pressure reached (no step).  At low speed that hand-over comes at
@@ -596,15 +597,17 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0, lam_d
     ``lambda_cmd + (k w_c sigma / v - 1)(lambda_cmd - kappa)``, where that factor is
     positive, between the target and ``relaxed_slip_lead_max`` times it.
 
-    A wheel past its command whose slip still rises (``lam_dot`` > 0, the slip rate from
-    the filtered wheel acceleration) is regulated on ``lambda + t_lead dlambda/dt``
+    A wheel diving past its command (``lam_dot`` > 0, the slip rate from the filtered wheel
+    acceleration; the slow slip ``S_LAM_SLOW`` past the command; ``lambda + t_lead
+    dlambda/dt`` beyond ``friction_cap_slip_ratio`` times it) is regulated on
+    ``lambda + t_lead dlambda/dt``
     (``slip_rate_lead_ms``): ``u = w_c (e - t_lead dlambda/dt) + int``.  The inversion
     cancels the tyre force with the corner's ~25 ms and the filters' ~20 ms of lag, and
     past the peak of a steep curve the wheel's open-loop pole ``-dF/dlambda R^2 / (I_w v)``
     (~24 /s for the SUV file on snow at 8 m/s) outruns it: the slip ran from the target to
-    0.3-0.4 in 60-80 ms, a release, and 0.3-0.5 s to rebuild.  One-sided, so the dither's
-    steps and a wheel coming back to its target are left alone.  0 (the shipped value):
-    off, ``u`` bit for bit as without it."""
+    0.3-0.4 in 60-80 ms, a release, and 0.3-0.5 s to rebuild.  Acting on every rising
+    slip past the command, it slowed the dither's steps (the search's centre climbed past
+    the peak) and the carcass's ringing set it off at 15 km/h.  0: off."""
     w_c = sp[SP_W_C]
     if sp[SP_AUTH] > 0.0:
         w_c = min(max(w_c, sp[SP_AUTH] * row[S_P_F] * kb * r / (iw * v)),
@@ -614,12 +617,18 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0, lam_d
     if sigma > 0.0 and lead > 0.0:
         cmd = min(max(cmd + lead * (cmd - row[S_LAM_RELAX]), cmd), sp[SP_LEAD_MAX] * cmd)
     err = cmd - lam
-    # a wheel past its command whose slip still rises is diving: the regulator acts on the
-    # slip one lead ahead, lambda + t_lead dlambda/dt, so the pressure turns round before
-    # the corner's lag lets the wheel run past its peak (derivative action on the
-    # measurement, one-sided: the dither's steps and a wheel coming back are left alone)
-    dive = lam_dot if (lam_dot > 0.0 and lam > cmd) else 0.0
-    u = w_c * (err - sp[SP_RATE_LEAD] * dive) + row[S_INT]
+    # a wheel diving past its command (its slow slip past it, its slip rising and one lead
+    # ahead beyond friction_cap_slip_ratio x the command) is regulated on the slip one lead
+    # ahead, lambda + t_lead dlambda/dt, so the pressure turns round before the corner's lag
+    # lets it run past its peak (derivative action on the measurement).  Not on the
+    # dither's steps (the search reads them), the carcass's ringing (the slow slip) or a
+    # wheel coming back
+    t_lead = sp[SP_RATE_LEAD]
+    dive = 0.0
+    if t_lead > 0.0 and lam_dot > 0.0 and row[S_LAM_SLOW] > cmd \
+            and lam + t_lead * lam_dot > sp[SP_CAP_TRIGGER] * cmd:
+        dive = lam_dot
+    u = w_c * (err - t_lead * dive) + row[S_INT]
     t_b = row[S_FORCE] * r + iw * ((1.0 - lam) * decel + v * u) / r
     p_raw = t_b / kb
     past_max = lam > sp[SP_RELEASE_MAX] and v > sp[SP_RELMAX_V]

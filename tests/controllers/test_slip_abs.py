@@ -94,19 +94,22 @@ def test_regulator_inverts_the_wheel_spin_equation():
         assert lam_dot == pytest.approx(sp[sa.SP_W_C] * (lam_cmd - lam), rel=1e-9, abs=1e-12)
 
 
-@pytest.mark.parametrize("lam, lam_dot, leads", [(0.15, 2.0, True),    # past, rising: a dive
-                                                  (0.15, -2.0, False),  # past, coming back
-                                                  (0.08, 2.0, False)])  # below its command
-def test_with_a_rate_lead_a_diving_wheel_is_regulated_on_its_slip_ahead(lam, lam_dot, leads):
-    # slip_rate_lead_ms t (off in the shipped file): a wheel past its command with its slip
-    # still rising is regulated on lambda + t dlambda/dt, so the commanded slip rate is
-    # w_c (lambda_cmd - lambda - t dlambda/dt); otherwise w_c (lambda_cmd - lambda) as before
+@pytest.mark.parametrize("lam, lam_dot, slow, leads", [
+    (0.15, 1.0, 0.12, True),      # past, rising, 0.15 + 0.08 x 1.0 = 0.23 > 2 x 0.10: a dive
+    (0.15, 0.5, 0.12, False),     # ... but 0.19 one lead ahead: not running away
+    (0.15, 1.0, 0.09, False),     # the slow slip below the command: the carcass ringing
+    (0.15, -2.0, 0.12, False),    # past, coming back
+    (0.08, 2.0, 0.12, True)])     # a ringing trough under the command: the slow slip rules
+def test_a_diving_wheel_is_regulated_on_its_slip_one_lead_ahead(lam, lam_dot, slow, leads):
+    # slip_rate_lead_ms t = 80 ms: a wheel whose slow slip is past its command, whose slip
+    # rises and whose slip one lead ahead is beyond friction_cap_slip_ratio (2) x the command
+    # is regulated on lambda + t dlambda/dt, so the commanded slip rate is
+    # w_c (lambda_cmd - lambda - t dlambda/dt); otherwise w_c (lambda_cmd - lambda)
     sp, r, iw, kb = _coded_wheel()
-    assert sp[sa.SP_RATE_LEAD] == 0.0
-    sp = sp.copy()
-    sp[sa.SP_RATE_LEAD] = 0.08
+    assert sp[sa.SP_RATE_LEAD] == pytest.approx(0.08) and sp[sa.SP_CAP_TRIGGER] == 2.0
     force, lam_cmd, v, a = 4000.0, 0.10, 25.0, 7.0      # 25 m/s, 5 bar: w_c stays 20 rad/s
     row = _regulated_row(sp, lam_cmd, lam_cmd, force=force, p_f=5e5)
+    row[sa.S_LAM_SLOW] = slow
     p = sa._regulate(row, lam, v, a, 200e5, kb, r, iw, sp, 0.005, 0.0, lam_dot)
     ahead = lam + (0.08 * lam_dot if leads else 0.0)
     assert _slip_rate(p, force, lam, v, a, r, iw, kb) == pytest.approx(

@@ -202,8 +202,9 @@ def test_slip_abs_tells_a_turn_from_a_split_road_by_the_yaw_rate(tmp_path):
     # the split logic read as a split road and held the outer front wheel back by the
     # yaw-moment delay; with the yaw-rate sensor it is a turn (the low side is inside the
     # yaw): the outer front brakes to its own slip and the stop is shorter.  Counted as a
-    # split always (split_ignore_lateral_g 2 g), the stop is 1.6 m longer (34.53 m against
-    # 32.96 m, each wheel's slip against its own hub's speed in the turn)
+    # split always (split_ignore_lateral_g 2 g), the stop is 0.91 m longer (34.57 m against
+    # 33.67 m; 1.07 m before slip_rate_lead_ms, which shortens the held-back stop by 0.15 m
+    # and leaves the turn's within 0.02 m)
     from controllers import slip_abs as sa
 
     never = tmp_path / "never_a_turn.yaml"
@@ -221,7 +222,7 @@ def test_slip_abs_tells_a_turn_from_a_split_road_by_the_yaw_rate(tmp_path):
             # a left turn: FR is the outer, more loaded front wheel
             assert np.median(tr["p_FR_bar"][m]) > np.median(tr["p_FL_bar"][m]) + 5.0
             assert np.abs(tr["path_error_m"][tr["t_s"] >= r["t0"]]).max() <= 0.5
-    assert sd["turn"] < sd["split"] - 1.0
+    assert sd["turn"] < sd["split"] - 0.6
 
 
 def test_a_stop_that_does_not_end_within_its_run_fails_its_rows_instead_of_crashing(tmp_path):
