@@ -98,10 +98,13 @@ def test_front_dominates_table_2a_on_the_papers_three_objectives(paper_front):
 
 
 def test_informed_front_hypervolume_agrees_within_2_percent_across_five_seeds():
-    """Converged front: five seeds at pop 200, 150 generations (30,000 evaluations each,
-    refined) give hypervolumes within 2 % of each other."""
+    """Converged front: five seeds at pop 200, 300 generations (60,000 evaluations each,
+    refined) give hypervolumes within 2 % of each other (1.28 % measured on 2026-12-24 with
+    numpy 2.4.6, scipy 1.17.1, pymoo 0.6.2, numba 0.68.1).  At 150 generations the informed
+    front was still climbing there: 3.4 % (1.392-1.440), where an earlier machine had met
+    2 %; the same seed still gives the same front bit for bit on any one machine."""
     hv = np.array([pareto.run_nsga2(PARAMS, s, objectives="informed", pop=200,
-                                    generations=150, settings=SETTINGS).hypervolume
+                                    generations=300, settings=SETTINGS).hypervolume
                    for s in range(1, 6)])
     assert (hv.max() - hv.min()) / hv.mean() < 0.02, hv
 
