@@ -9,7 +9,7 @@ reported from the driver's demand (R13) and against the ideal distance.
                                                  [--jobs N] [--json FILE]
     .venv/bin/python bench/slip_abs_catalogue.py --grid [--abs ...] [--speeds KMH ...]
                                                  [--relaxations S ...] [--jobs N]
-                                                 [--vehicle FILE.yaml]
+                                                 [--vehicle FILE.yaml] [--known-peak]
 
 ``--grid`` runs the same stops over a grid instead of the case list: two relaxation scales
 (the bench's 0.3 and the tyre files' own lengths, 1.0) x four roads (dry 1.0, wet 0.7, snow
@@ -20,6 +20,14 @@ mean and worst utilisation, how many stops fall short of issue 11's targets (0.9
 and wet, 0.90 on snow and ice; a stop that does not reach 10 % of v0 within the run counts
 as short) and how many lock a wheel longer than 0.15 s above 15 km/h, then the map of
 every stop.  A change is judged on the grid, not on the points it was tuned at.
+
+``--known-peak`` adds the slip ECU told the road (rows ``slip-known-peak``): its centre fixed
+at the slip where the true curve's elasticity d ln F / d ln slip has fallen to the ECU's
+``elasticity_target`` (per wheel at the loads of the tyre-limited steady stop, the mean of
+the four), the peak search, the friction cap and floor off, the dither at its least (1 %);
+everything else (speed estimate, first application, climb, regulation, releases) as shipped.
+Set against the ECU's own rows it separates what the peak search costs from what the rest
+of the loop and the car cost.
 
 The base scenario is ``scenarios/emergency_130.yaml`` (relaxation_scale 0.3, 150 bar
 demand, rear share 0.45) on the ABS test catalogue's road (``scenarios/catalogue/``): the
@@ -88,6 +96,7 @@ CASES = [
     ("suv_ice_40", 40, 0.1, SUV, 0.3),
     ("suv_snow_40", 40, 0.3, SUV, 0.3),
 ]
+KNOWN = "slip-known-peak"   # --known-peak's rows
 QUICK = ("dry_100", "wet_100", "snow_80", "ice_50", "relax1_dry_100", "suv_dry_100")
 
 # --grid: road -> (friction, issue 11's utilisation target for the slip ECU)
@@ -187,6 +196,60 @@ def scenario(name, kmh, mu, tyre, relax, abs_type, vehicle=None):
         t_end=max(10.0, 1.6 * (kmh / 3.6) / (9.81 * mu) + 2.0))
 
 
+def aim_slip(pv, mu, v, elasticity):
+    """The slip the slip ECU aims at, on the true curve: per wheel at the loads of the car's
+    tyre-limited steady stop on friction ``mu`` at ``v`` [m/s], the slip below the peak where
+    the force's elasticity ``d ln F / d ln slip`` has fallen to ``elasticity`` (the ECU's
+    ``elasticity_target``); the mean over the four wheels."""
+    import numpy as np
+
+    from vehicle import chassis as ch
+    from vehicle.ideal_stop import _fx_brake, _steady_wheel_load, tyre_limited_deceleration
+
+    tp = pv[ch.P_TYRE:]
+    a = tyre_limited_deceleration(pv, [mu] * 4, v)
+    h = 1e-3
+
+    def e(k, fz):
+        return (np.log(_fx_brake(k * (1 + h), fz, mu, tp, v))
+                - np.log(_fx_brake(k * (1 - h), fz, mu, tp, v))) / (2 * h)
+
+    out = []
+    for i in range(4):
+        fz = _steady_wheel_load(pv, i, a)
+        lo, hi = 0.005, 0.005   # above the curve's offsets (the force crosses 0 near 1e-3)
+        while e(hi, fz) > elasticity and hi < 1.0:
+            lo, hi = hi, hi * 1.05
+        for _ in range(40):
+            mid = (lo * hi) ** 0.5
+            lo, hi = (mid, hi) if e(mid, fz) > elasticity else (lo, mid)
+        out.append(hi)
+    return float(np.mean(out))
+
+
+def known_peak_params(sc, name, folder=None):
+    """A slip-ECU parameter file for ``sc`` whose centre is fixed at the true curve's aim
+    (:func:`aim_slip`): the peak search, its friction cap and floor and the start's cap off,
+    the dither at its least (1 %).  What the ECU would do if it knew the road (``--known-peak``)."""
+    import yaml
+
+    from controllers.slip_abs import SLIP_ABS_FILE
+    from scenarios.closed_loop import prepare
+
+    d = yaml.safe_load(SLIP_ABS_FILE.read_text())
+    lam = aim_slip(prepare(sc)["pv"], sc.segments[0].mu_left * sc.mu_scale, 0.5 * sc.v0,
+                   d["elasticity_target"])
+    d.update(slip_target_initial=lam, slip_target_min=min(d["slip_target_min"], 0.9 * lam),
+             slip_target_max=max(d["slip_target_max"], 1.1 * lam), search_gain=0.0,
+             slip_target_initial_peak_fraction=0.0, friction_cap_factor=0.0,
+             friction_floor_factor=0.0, dither_relative=0.01)
+    out = Path(folder or tempfile.gettempdir()) / f"dehb_known_peak_{name}_{os.getpid()}.yaml"
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text(yaml.safe_dump(d))
+    tmp.replace(out)
+    return str(out), lam
+
+
 def run_case(args):
     import numpy as np
 
@@ -195,8 +258,14 @@ def run_case(args):
     from vehicle.ideal_stop import tyre_limited_stop
 
     name, kmh, mu, tyre, relax, abs_type, *vehicle = args
-    sc = scenario(name, kmh, mu, tyre, relax, abs_type, *vehicle)
+    known = abs_type == KNOWN
+    sc = scenario(name, kmh, mu, tyre, relax, "slip" if known else abs_type, *vehicle)
+    if known:
+        params, aim = known_peak_params(sc, name)
+        sc = dataclasses.replace(sc, abs_params=params)
     res = simulate(sc)
+    if known:
+        Path(params).unlink(missing_ok=True)
     tr = res.trace
     t, x, v = tr["t_s"], tr["x_m"], tr["vx_mps"]
     pv = res.prepared["pv"]
@@ -214,12 +283,16 @@ def run_case(args):
             "mfdd": mfdd, "mfdd_ideal": ideal["mfdd_mps2"],
             "utilisation": mfdd / ideal["mfdd_mps2"],
             "sd_m": sd, "sd_from_contact_m": sd_contact, "sd_ideal_m": ideal["distance_m"],
-            "t_contact_s": float(t[i0]) - sc.t_brake_start, "longest_lock_s": lock}
+            "t_contact_s": float(t[i0]) - sc.t_brake_start, "longest_lock_s": lock,
+            **({"aim_slip": aim} if known else {})}
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--abs", default="slip", choices=("slip", "threshold", "both"))
+    ap.add_argument("--known-peak", action="store_true",
+                    help="also the slip ECU told the road: its centre fixed at the true "
+                         "curve's aim slip, the peak search off (what the search costs)")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--only", nargs="*")
     ap.add_argument("--jobs", type=int, default=1)
@@ -235,6 +308,8 @@ def main(argv=None):
     a = ap.parse_args(argv)
     vehicle = str(Path(a.vehicle).resolve()) if a.vehicle else None
     types = ("threshold", "slip") if a.abs == "both" else (a.abs,)
+    if a.known_peak:
+        types = (*types, KNOWN)
     if a.grid:
         speeds = tuple(a.speeds) if a.speeds else GRID_SPEEDS
         cases = grid_cases(speeds, tuple(a.relaxations) if a.relaxations else GRID_RELAXATIONS)

@@ -827,3 +827,43 @@ def test_at_low_speed_a_ringing_crest_does_not_release_a_wheel_past_its_peak_bef
         # inversion's pressure, the tyre's 500 N x R less the feedback on the crest
         assert (p == sp[sa.SP_P_MIN]) == released, (v, past_before, p)
         assert (row[sa.S_REL_T] > 0.0) == released
+
+
+def _bench():
+    """``bench/slip_abs_catalogue.py`` as a module (the bench is a script, not a package)."""
+    import importlib.util
+
+    path = Path(__file__).resolve().parents[2] / "bench" / "slip_abs_catalogue.py"
+    spec = importlib.util.spec_from_file_location("slip_abs_catalogue", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("mu", [1.0, 0.3])
+def test_known_peak_aim_lies_where_the_true_curve_has_the_target_elasticity(mu, tmp_path):
+    """``--known-peak``'s aim (bench/slip_abs_catalogue.py): on each wheel's true MF curve at
+    the steady stop's load, the slip where d ln F / d ln slip has fallen to the ECU's
+    elasticity_target (0.2), so below the force peak; with a target near 0 the aim is the
+    peak itself (to 2 %), and its parameter file loads as an ECU file."""
+    from vehicle.ideal_stop import _fx_brake, _steady_wheel_load
+
+    b = _bench()
+    sc = _scenario(50, mu)
+    pv = prepare(sc)["pv"]
+    v = 0.5 * sc.v0
+    tp = pv[ch.P_TYRE:]
+    a = tyre_limited_deceleration(pv, [mu] * 4, v)
+    aim = b.aim_slip(pv, mu, v, 0.2)
+    fz = [_steady_wheel_load(pv, i, a) for i in range(4)]
+    peaks = [peak_braking_force(f, mu, tp, v)[1] for f in fz]
+    h = 1e-3
+    e = np.mean([(np.log(_fx_brake(aim * (1 + h), f, mu, tp, v))
+                  - np.log(_fx_brake(aim * (1 - h), f, mu, tp, v))) / (2 * h) for f in fz])
+    assert e == pytest.approx(0.2, abs=0.02)
+    assert aim < 0.8 * min(peaks)
+    assert b.aim_slip(pv, mu, v, 1e-4) == pytest.approx(np.mean(peaks), rel=0.02)
+    path, lam = b.known_peak_params(sc, f"test_{mu:g}", tmp_path)
+    sp = sa.load_slip_abs_params(path)
+    assert sp[sa.SP_LAM_INIT] == lam == aim
+    assert sp[sa.SP_ES_GAIN] == 0.0 and sp[sa.SP_FLOOR_FACTOR] == 0.0
