@@ -104,7 +104,11 @@ Per ECU cycle and wheel
    the wheel.  Below ``release_slow_slip_below_m_per_s`` a wheel that has run past its peak
    before is released on the slow slip instead (the climb's low-pass): there the carcass's
    ringing swings the kinematic slip by more than the whole target on ice, and releases on
-   its crests kept the ringing going.
+   its crests kept the ringing going.  A release is outright (reference 0, the corner's
+   fastest dump) while the corner holds more than ``release_outright_above_bar``, and so,
+   with ``release_outright_on_floor``, is the regulator's own floor for a wheel past its
+   command: at the first application on ice the contact shock takes the corner to ~20 bar
+   before the slip reaches ``release_factor`` times the start.
    Below ``switch_off_speed`` the driver demand passes (slip is
    ill-defined near standstill).
 
@@ -271,7 +275,8 @@ SP_LEAD = 77             # the relaxed slip is led to the target at this x the s
 SP_LEAD_MAX = 78         # ... with a command at most this x the target
 SP_RELEASE_DECEL = 79    # m/s^2: a wheel past its target decelerating beyond this releases (0: off)
 SP_RATE_LEAD = 80        # s: a wheel diving past its command is regulated this far ahead
-N_SLIP_PARAMS = 81
+SP_FLOOR_DUMP = 81       # 1: the floor asked of a corner that holds more dumps outright
+N_SLIP_PARAMS = 82
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -329,6 +334,7 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "relaxed_slip_lead_max": (SP_LEAD_MAX, 1.0, 1.0, 5.0),
     "release_decel_g": (SP_RELEASE_DECEL, G, 0.0, 100.0),
     "slip_rate_lead_ms": (SP_RATE_LEAD, 1e-3, 0.0, 200.0),
+    "release_outright_on_floor": (SP_FLOOR_DUMP, 1.0, 0.0, 1.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -665,6 +671,13 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0, lam_d
         p_raw = sp[SP_P_MIN]
     else:
         row[S_REL_T] = 0.0
+        # the inversion asks the floor of a corner that still holds more than the outright
+        # release's pressure, for a wheel past its command: the same intent as the release,
+        # so the same dump (at the first application on ice the contact shock takes the
+        # corner to ~20 bar, and release_factor x the start is reached only once it fell)
+        if sp[SP_FLOOR_DUMP] > 0.5 and p_raw <= sp[SP_P_MIN] and lam > row[S_LAM_CMD] \
+                and v > sp[SP_OUTRIGHT_V] and row[S_P_F] > sp[SP_OUTRIGHT_P]:
+            return 0.0
     p = min(max(p_raw, sp[SP_P_MIN]), p_drv)
     p_climb = _climb(row, lam, sp, dt_ecu)
     if p_climb > p:

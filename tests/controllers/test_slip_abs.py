@@ -867,3 +867,31 @@ def test_known_peak_aim_lies_where_the_true_curve_has_the_target_elasticity(mu, 
     sp = sa.load_slip_abs_params(path)
     assert sp[sa.SP_LAM_INIT] == lam == aim
     assert sp[sa.SP_ES_GAIN] == 0.0 and sp[sa.SP_FLOOR_FACTOR] == 0.0
+
+
+def test_a_floor_asked_of_a_corner_still_holding_pressure_dumps_outright():
+    # the first application on ice: the contact shock has taken the corner to 18 bar, the
+    # wheel is at slip 0.2, past its command (0.092) but below release_factor x it (0.46).
+    # By hand at 11 m/s: w_c = 20 /s (the authority asks only 6.9), u = 20 (0.092 - 0.2) =
+    # -2.16 /s, T_b = 150 N x 0.336 m + 1.2 (0.8 x 0.5 + 11 x -2.16) / 0.336 = -33 N m: the
+    # inversion asks less than the floor.  The reference is then 0 (the corner's fastest
+    # dump, controllers/pid.py), not p_min; with the rule off or below the outright
+    # release's 15 bar it is p_min; below its 15 km/h, or short of the command, not 0
+    sp, r, iw, kb = _coded_wheel()
+    assert sp[sa.SP_FLOOR_DUMP] == 1.0
+    assert sp[sa.SP_OUTRIGHT_P] == pytest.approx(15e5)
+    off = sp.copy()
+    off[sa.SP_FLOOR_DUMP] = 0.0
+    p_min = sp[sa.SP_P_MIN]
+    for params, v, lam, p_f, expect in ((sp, 11.0, 0.2, 18e5, 0.0),
+                                        (off, 11.0, 0.2, 18e5, p_min),
+                                        (sp, 11.0, 0.2, 12e5, p_min),    # below 15 bar
+                                        (sp, 3.0, 0.2, 18e5, None),      # below 15 km/h
+                                        (sp, 11.0, 0.08, 18e5, None)):   # short of 0.092
+        row = _regulated_row(params, 0.08, force=150.0, p_f=p_f)
+        p = sa._regulate(row, lam, v, 0.5, 150e5, kb, r, iw, params, 0.005)
+        if expect is None:
+            assert p >= p_min
+        else:
+            assert p == pytest.approx(expect)
+        assert row[sa.S_LAM_PAST] == sp[sa.SP_LAM_MAX]   # not a release: the floor stays free
