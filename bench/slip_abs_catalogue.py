@@ -234,9 +234,10 @@ def known_peak_params(sc, name, folder=None):
     import yaml
 
     from controllers.slip_abs import SLIP_ABS_FILE
+    from dehb_io import atomic_write_text, read_yaml
     from scenarios.closed_loop import prepare
 
-    d = yaml.safe_load(SLIP_ABS_FILE.read_text())
+    d = read_yaml(SLIP_ABS_FILE)
     lam = aim_slip(prepare(sc)["pv"], sc.segments[0].mu_left * sc.mu_scale, 0.5 * sc.v0,
                    d["elasticity_target"])
     d.update(slip_target_initial=lam, slip_target_min=min(d["slip_target_min"], 0.9 * lam),
@@ -244,9 +245,7 @@ def known_peak_params(sc, name, folder=None):
              slip_target_initial_peak_fraction=0.0, friction_cap_factor=0.0,
              friction_floor_factor=0.0, dither_relative=0.01)
     out = Path(folder or tempfile.gettempdir()) / f"dehb_known_peak_{name}_{os.getpid()}.yaml"
-    tmp = out.with_suffix(".tmp")
-    tmp.write_text(yaml.safe_dump(d))
-    tmp.replace(out)
+    atomic_write_text(out, yaml.safe_dump(d))
     return str(out), lam
 
 

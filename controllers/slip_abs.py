@@ -653,14 +653,16 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0, lam_d
     lam_rel = lam
     if v < sp[SP_REL_SLOW_V] and row[S_LAM_PAST] < sp[SP_LAM_MAX]:
         lam_rel = row[S_LAM_SLOW]
+    # a dump is outright (a reference of 0, which the corner dumps at its fastest:
+    # controllers/pid.py) while the corner holds a high pressure and the car is fast
+    outright = v > sp[SP_OUTRIGHT_V] and row[S_P_F] > sp[SP_OUTRIGHT_P]
     if lam_rel > sp[SP_RELEASE] * row[S_LAM_CMD] or past_max:
-        # far past the target the wheel is locking: dump to the floor, outright (a
-        # reference of 0, which the corner dumps at its fastest: controllers/pid.py) while
-        # the corner holds a high pressure and the car is fast (slip_abs.yaml).  The wheel
-        # ran past its peak at this centre: the friction floor stays below it from now on
+        # far past the target the wheel is locking: dump to the floor, outright where it
+        # can (slip_abs.yaml).  The wheel ran past its peak at this centre: the friction
+        # floor stays below it from now on
         row[S_LAM_PAST] = min(row[S_LAM_PAST], row[S_LAM_C])
         row[S_REL_T] += dt_ecu
-        if v > sp[SP_OUTRIGHT_V] and row[S_P_F] > sp[SP_OUTRIGHT_P]:
+        if outright:
             return 0.0
         # still past the threshold after release_outright_after at p_min and not spinning
         # up: the pads' drag at p_min is most of what the tyre gives to spin the wheel up
@@ -675,8 +677,8 @@ def _regulate(row, lam, v, decel, p_drv, kb, r, iw, sp, dt_ecu, sigma=0.0, lam_d
         # release's pressure, for a wheel past its command: the same intent as the release,
         # so the same dump (at the first application on ice the contact shock takes the
         # corner to ~20 bar, and release_factor x the start is reached only once it fell)
-        if sp[SP_FLOOR_DUMP] > 0.5 and p_raw <= sp[SP_P_MIN] and lam > row[S_LAM_CMD] \
-                and v > sp[SP_OUTRIGHT_V] and row[S_P_F] > sp[SP_OUTRIGHT_P]:
+        if outright and sp[SP_FLOOR_DUMP] > 0.5 and p_raw <= sp[SP_P_MIN] \
+                and lam > row[S_LAM_CMD]:
             return 0.0
     p = min(max(p_raw, sp[SP_P_MIN]), p_drv)
     p_climb = _climb(row, lam, sp, dt_ecu)
