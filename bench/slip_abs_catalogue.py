@@ -50,6 +50,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from dehb_io import atomic_write_text  # noqa: E402  (the repository root is on the path now)
+
 SUV = str(ROOT / "vehicle" / "params" / "tyres" / "suv_pac2002.tir")
 
 # (name, speed km/h, mu, tyre file, relaxation scale)
@@ -117,9 +119,8 @@ def _sedan_lkx(lkx):
     if len(lines) != 1:
         raise SystemExit("bench: the Sedan .tir must hold exactly one LKX line")
     out = Path(tempfile.gettempdir()) / f"dehb_sedan_lkx_{lkx:g}.tir"
-    tmp = out.with_suffix(f".{os.getpid()}.tmp")    # same text from every process: one file
-    tmp.write_text(text.replace(lines[0], f"LKX = {lkx:g}"))
-    tmp.replace(out)
+    # the same text from every process: one file, each written to its own temporary name
+    atomic_write_text(out, text.replace(lines[0], f"LKX = {lkx:g}"))
     return str(out)
 
 
@@ -179,9 +180,7 @@ def _vehicle_for(tyre, vehicle=None):
     out = Path(tempfile.gettempdir()) / f"dehb_{src.stem}_own_radius_{os.getpid()}.yaml"
     text = "".join(line for line in src.read_text().splitlines(keepends=True)
                    if not line.startswith("rolling_radius_m:"))
-    tmp = out.with_suffix(".tmp")
-    tmp.write_text(text)
-    tmp.replace(out)
+    atomic_write_text(out, text)
     return str(out)
 
 
@@ -234,7 +233,7 @@ def known_peak_params(sc, name, folder=None):
     import yaml
 
     from controllers.slip_abs import SLIP_ABS_FILE
-    from dehb_io import atomic_write_text, read_yaml
+    from dehb_io import read_yaml
     from scenarios.closed_loop import prepare
 
     d = read_yaml(SLIP_ABS_FILE)
