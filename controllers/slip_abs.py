@@ -96,6 +96,8 @@ Per ECU cycle and wheel
    ringing) first reaches ``climb_until_fraction`` of the target the reference then climbs
    as ``d ln p / dt = k ln(lambda_lo / lambda)`` (scale-free on the linear part of the
    curve: :func:`_climb`), and the step-4 regulator takes over wherever it asks for more.
+   Before any peak has been found the climb reads the slip the corner is about to give,
+   ``lambda p_ref / p`` (a Smith predictor on the corner's lag), at a faster rate.
    A wheel whose slow slip stays below ``reclimb_below_fraction`` of the centre for
    ``reclimb_after_ms`` climbs again (a road that gained grip, where the inversion would
    climb the linear part as slowly as at the first application).
@@ -276,7 +278,8 @@ SP_LEAD_MAX = 78         # ... with a command at most this x the target
 SP_RELEASE_DECEL = 79    # m/s^2: a wheel past its target decelerating beyond this releases (0: off)
 SP_RATE_LEAD = 80        # s: a wheel diving past its command is regulated this far ahead
 SP_FLOOR_DUMP = 81       # 1: the floor asked of a corner that holds more dumps outright
-N_SLIP_PARAMS = 82
+SP_CLIMB_PRED = 82       # 1/s: the climb before any peak, on the slip x reference / pressure (0: off)
+N_SLIP_PARAMS = 83
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -335,6 +338,7 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "release_decel_g": (SP_RELEASE_DECEL, G, 0.0, 100.0),
     "slip_rate_lead_ms": (SP_RATE_LEAD, 1e-3, 0.0, 200.0),
     "release_outright_on_floor": (SP_FLOOR_DUMP, 1.0, 0.0, 1.0),
+    "climb_predicted_rate_per_s": (SP_CLIMB_PRED, 1.0, 0.0, 200.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -563,14 +567,35 @@ def _climb(row, lam, sp, dt_ecu):
     carcass at ~28 Hz right after the pads touch, by +-0.15 of kinematic slip at 15 km/h
     while the tyre's own slip is 0.02, and a crest of that ringing ended the climb at
     contact.  While the regulator's slip is past the end the climb gives way (returns 0)
-    without ending, so it never holds the reference up over a wheel that is locking."""
+    without ending, so it never holds the reference up over a wheel that is locking.
+
+    The first climb, before the wheel has been found past any peak, reads the slip the
+    corner is about to give (``climb_predicted_rate_per_s``, 0: off): the slip scaled by the
+    ECU's last reference over the measured pressure, ``lambda p_ref / p`` (both through the
+    same 10 ms low-pass as the slip, so in phase).  On the linear part the slip is
+    proportional to the pressure, so this is the slip the corner will give once it holds its
+    reference, and the loop's largest lag, the corner's own (~25 ms), drops out of it: a
+    Smith predictor (O. J. M. Smith, *Closer control of loops with dead time*, Chem. Eng.
+    Progress 53(5), 1957) with the model "slip proportional to pressure".  Without the lag
+    the climb may run faster (``d ln p / dt = k' ln(lambda_lo / lambda_pred)``; a
+    prediction past ``lambda_lo`` brings the reference down).  Near the peak the slip grows
+    faster than the pressure and the prediction reads low, so the rate stays bounded; after
+    a wheel's first run past its peak the reclimbs keep the plain climb at
+    ``climb_rate_per_s``, on a road whose peak the wheel has shown to lie lower."""
     lam_lo = row[S_LAM_C] * sp[SP_CLIMB_UNTIL]
     if (row[S_LAM_SLOW] if sp[SP_CLIMB_END_TAU] > 0.0 else lam) >= lam_lo:
         row[S_REACHED] = 1.0
     if row[S_REACHED] > 0.5 or sp[SP_CLIMB_RATE] <= 0.0 or lam >= lam_lo:
         return 0.0
-    g = min(math.log(lam_lo / max(lam, _CLIMB_FLOOR * lam_lo)), -math.log(_CLIMB_FLOOR))
-    return max(row[S_P_REF], sp[SP_P_MIN]) * math.exp(sp[SP_CLIMB_RATE] * g * dt_ecu)
+    lam_c = lam
+    k = sp[SP_CLIMB_RATE]
+    if sp[SP_CLIMB_PRED] > 0.0 and row[S_LAM_PAST] >= sp[SP_LAM_MAX]:
+        p_floor = max(sp[SP_P_MIN], 1e4)
+        lam_c = lam * max(row[S_P_REF], p_floor) / max(row[S_P_F], p_floor)
+        k = sp[SP_CLIMB_PRED]
+    g = min(math.log(lam_lo / max(lam_c, _CLIMB_FLOOR * lam_lo)), -math.log(_CLIMB_FLOOR))
+    g = max(g, math.log(_CLIMB_FLOOR))
+    return max(row[S_P_REF], sp[SP_P_MIN]) * math.exp(k * g * dt_ecu)
 
 
 @njit(cache=True)

@@ -275,6 +275,68 @@ def test_first_climb_rises_in_log_pressure_by_the_log_slip_shortfall_until_reach
     assert sa._climb(row, 0.02, sp, dt) == 0.0          # after a release: the regulator alone
 
 
+def test_first_climb_before_any_peak_reads_the_slip_the_corner_is_about_to_give():
+    # a Smith predictor on the corner's lag: the slip scaled by the ECU's last reference over
+    # the measured pressure, lambda p_ref / p, at climb_predicted_rate_per_s; once a peak has
+    # been found (S_LAM_PAST below slip_target_max) the plain climb at climb_rate_per_s
+    sp = sa.load_slip_abs_params()
+    k1, k, f, dt = sp[sa.SP_CLIMB_PRED], sp[sa.SP_CLIMB_RATE], sp[sa.SP_CLIMB_UNTIL], 0.005
+    assert k1 > k > 0.0
+    row = np.zeros(sa.N_SLIP_STATE)
+    row[sa.S_LAM_C], row[sa.S_P_REF], row[sa.S_P_F] = 0.10, 40e5, 20e5
+    row[sa.S_LAM_PAST] = sp[sa.SP_LAM_MAX]
+    lam_lo = 0.10 * f
+    # the corner holds half its reference: slip 0.02 predicts 0.04
+    expect = 40e5 * np.exp(k1 * np.log(lam_lo / 0.04) * dt)
+    assert sa._climb(row, 0.02, sp, dt) == pytest.approx(expect, rel=1e-12)
+    # a prediction past lambda_lo (0.05 -> 0.10) brings the reference down
+    expect = 40e5 * np.exp(k1 * np.log(lam_lo / 0.10) * dt)
+    assert sa._climb(row, 0.05, sp, dt) == pytest.approx(expect, rel=1e-12) and expect < 40e5
+    # ... at most by the same bound as the rise (a tenth of lambda_lo or ten times it)
+    row[sa.S_P_F] = 1e5
+    assert sa._climb(row, 0.08, sp, dt) == pytest.approx(40e5 * np.exp(-k1 * np.log(10) * dt))
+    # with the corner at its reference the prediction is the slip itself
+    row[sa.S_P_F] = 40e5
+    expect = 40e5 * np.exp(k1 * np.log(lam_lo / 0.02) * dt)
+    assert sa._climb(row, 0.02, sp, dt) == pytest.approx(expect, rel=1e-12)
+    # after a run past the peak: the plain climb, on the slip
+    row[sa.S_P_F], row[sa.S_LAM_PAST] = 20e5, 0.05
+    expect = 40e5 * np.exp(k * np.log(lam_lo / 0.02) * dt)
+    assert sa._climb(row, 0.02, sp, dt) == pytest.approx(expect, rel=1e-12)
+    # switched off: the plain climb before any peak too
+    off = sp.copy()
+    off[sa.SP_CLIMB_PRED] = 0.0
+    row[sa.S_LAM_PAST] = sp[sa.SP_LAM_MAX]
+    assert sa._climb(row, 0.02, off, dt) == pytest.approx(expect, rel=1e-12)
+
+
+def test_the_predicted_first_climb_stops_a_dry_30_kmh_car_shorter_than_locked_wheels(tmp_path):
+    # the catalogue's stop_dry_30 criterion (ABS no longer than locked wheels), on the
+    # catalogue's own scenario: 5.646 m without the prediction against 5.583 m locked; with
+    # it 5.561 m (2026-12-25).  The locked twin as the catalogue runs it (rear_share 1: all
+    # four wheels locked).  No wheel locks under the ABS
+    from scenarios.abs_catalogue import deep_merge
+    from scenarios.schema import scenario_from_dict
+    from dehb_io import read_yaml
+    path = Path(__file__).resolve().parents[2] / "scenarios" / "catalogue" / "stop_dry_30.yaml"
+    base = read_yaml(path)
+    off = tmp_path / "no_prediction.yaml"
+    text = sa.SLIP_ABS_FILE.read_text()
+    off.write_text(text.replace("climb_predicted_rate_per_s: 7.5", "climb_predicted_rate_per_s: 0.0"))
+    assert "climb_predicted_rate_per_s: 0.0" in off.read_text()
+    runs = {}
+    for name, over in (("locked", {"abs": {"enabled": False}, "driver": {"rear_share": 1.0}}), ("slip", {"abs": {"type": "slip"}}),
+                       ("off", {"abs": {"type": "slip", "params": str(off)}})):
+        sc = scenario_from_dict(deep_merge(base, over), path)
+        runs[name] = simulate(sc)
+    sd = {k: r.summary()["stopping_distance_m"] for k, r in runs.items()}
+    assert sd["slip"] < sd["locked"] < sd["off"]          # measured 5.561 < 5.583 < 5.646
+    tr = runs["slip"].trace
+    for c in CORNERS:
+        assert metrics.wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"],
+                                            15 / 3.6) == 0.0
+
+
 def test_carcass_ringing_does_not_end_the_first_climb_of_a_15_kmh_stop(tmp_path,
                                                                       undamped_car):
     # from 15 km/h the wheel rings on the tyre carcass at ~28 Hz after the pads touch, by
