@@ -265,7 +265,8 @@ def run_case(args):
     if known:
         Path(params).unlink(missing_ok=True)
     tr = res.trace
-    t, x, v = tr["t_s"], tr["x_m"], tr["vx_mps"]
+    # speed over ground and distance along the path, as the run's summary.json
+    t, x, v = tr["t_s"], metrics.path_length(tr["x_m"], tr["y_m"]), metrics.trace_speed(tr)
     pv = res.prepared["pv"]
     ideal = tyre_limited_stop(pv, [mu * sc.mu_scale] * 4, sc.v0)
     mfdd = metrics.mfdd_r13(t, x, v, sc.v0)

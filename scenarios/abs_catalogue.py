@@ -64,6 +64,7 @@ import numpy as np
 import yaml
 
 from dehb_io import atomic_write_text, read_yaml
+from scenarios.metrics import trace_speed
 from scenarios.schema import SCENARIO_DIR
 from vehicle.ideal_stop import tyre_limited_stop
 
@@ -79,8 +80,11 @@ STOP_SPEEDS = {"dry": (30, 50, 80, 100, 130, 160), "wet": (30, 50, 80, 100, 130,
                "snow": (30, 50, 80, 100, 130, 160), "ice": (30, 50, 80)}
 K_GRID = 24                       # first sweep of the k tests, then REFINE between
 K_REFINE = 12
-# trace columns the judges need (the rest stays in the worker)
-_KEEP = ("t_s", "x_m", "vx_mps", "ax_mps2", "y_m", "yaw_rad", "steer_sw_rad", "path_error_m",
+# trace columns the judges need (the rest stays in the worker); every speed a criterion
+# reads is the speed over ground of vx_mps and vy_mps (metrics.trace_speed), the one the
+# summary's standstill, MFDD and stopping distance use, never vx alone
+_KEEP = ("t_s", "x_m", "vx_mps", "vy_mps", "ax_mps2", "y_m", "yaw_rad", "steer_sw_rad",
+         "path_error_m",
          *(f"slip_{c}" for c in ("FL", "FR", "RL", "RR")),
          *(f"{q}_{c}_N" for c in ("FL", "FR", "RL", "RR") for q in ("Fx", "Fz")),
          *(f"p_{c}_bar" for c in ("FL", "FR", "RL", "RR")),
@@ -171,7 +175,8 @@ def longest_lock(tr, v_min=LOCK_V_MIN, wheels=("FL", "FR", "RL", "RR")):
     ``v_min``."""
     from scenarios.metrics import wheel_lock_intervals
 
-    return max(wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"], v_min, LOCK_SLIP)
+    v = trace_speed(tr)
+    return max(wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], v, v_min, LOCK_SLIP)
                for c in wheels)
 
 
@@ -256,7 +261,7 @@ def _k_locked(res, axle):
 
 def _k_time(res):
     tr = res["trace"]
-    return crossing_time(tr["t_s"], tr["vx_mps"], 40.0 * KMH, 20.0 * KMH)
+    return crossing_time(tr["t_s"], trace_speed(tr), 40.0 * KMH, 20.0 * KMH)
 
 
 def plan(abs_type: str | None = None, subset: str = "all") -> list[Run]:
@@ -354,7 +359,7 @@ def _static_loads(veh):
 
 def _z45_15(res):
     tr = res["trace"]
-    return braking_rate_45_15(crossing_time(tr["t_s"], tr["vx_mps"], 45 * KMH, 15 * KMH))
+    return braking_rate_45_15(crossing_time(tr["t_s"], trace_speed(tr), 45 * KMH, 15 * KMH))
 
 
 def judge(res: dict, subset: str = "all") -> list[dict]:
@@ -483,7 +488,7 @@ def _passage_speed(r):
     x_jump = data["road"]["segments"][1]["x_from_m"]
     from vehicle import chassis as ch
     x_front = tr["x_m"] + r["pv"][ch.P_XW]
-    return float(np.interp(x_jump, x_front, tr["vx_mps"]))
+    return float(np.interp(x_jump, x_front, trace_speed(tr)))
 
 
 def _passage_time(r):
@@ -524,7 +529,7 @@ def _rise_time(r, a_target):
     ax = np.convolve(tr["ax_mps2"], np.ones(50) / 50, mode="same")
     hit = np.nonzero((tr["t_s"] >= t_pass) & (-ax >= a_target))[0]
     t_rise = float(tr["t_s"][hit[0]] - t_pass) if hit.size else float("inf")
-    return t_rise, float(np.interp(t_pass, tr["t_s"], tr["vx_mps"]))
+    return t_rise, float(np.interp(t_pass, tr["t_s"], trace_speed(tr)))
 
 
 # ---------------------------------------------------------------------------- reporting

@@ -587,9 +587,11 @@ def friction_utilisation(trace, pv, road, t0, every=10) -> dict:
     road friction and the speed at that instant (:func:`vehicle.ideal_stop.
     peak_braking_forces`); every ``every``-th trace sample.  ``None`` if the band is never
     crossed."""
+    from scenarios.metrics import trace_speed
     from vehicle.ideal_stop import peak_braking_forces
 
-    t, v = trace["t_s"], trace["vx_mps"]
+    # the R13-H band on the speed over ground, as the summary's MFDD
+    t, v = trace["t_s"], trace_speed(trace)
     v0 = float(np.interp(t0, t, v))
     sel = np.nonzero((t >= t0) & (v <= 0.8 * v0) & (v >= 0.1 * v0))[0][::every]
     out = {}

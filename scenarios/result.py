@@ -26,8 +26,10 @@ from scenarios.metrics import (
     heading_error,
     mfdd_r13,
     path_length,
+    spin_check,
     stop_time,
     stopping_distance,
+    trace_speed,
     wheel_lock_intervals,
 )
 
@@ -92,6 +94,10 @@ def summarise(trace: dict[str, np.ndarray], meta: RunMeta,
     the summary is the R13-H formula applied to ``trace.csv``) plus the loop's accurate
     per-corner energies and ABS cycle counts in ``meta``.
 
+    Speeds are over ground and distances along the path (:mod:`scenarios.metrics`): the
+    car is ``stopped`` when it has stopped sliding, whatever its heading; ``spun`` says it
+    turned more than 90 degrees or travelled backwards on the way
+    (:func:`~scenarios.metrics.spin_check`, ``max_yaw_change_deg``, ``max_sideslip_deg``).
     A car that does not stop is a result: ``stopped`` is false, ``distance_travelled_m``
     (from the start of the brake demand to the end of the run) and ``v_end_kmh`` say how
     far and how fast, and the figures that need a stop (stopping distance, standstill
@@ -100,9 +106,11 @@ def summarise(trace: dict[str, np.ndarray], meta: RunMeta,
     depends on the machine or the clock: the same scenario gives the same bytes.
     ``utilisation``: per corner friction utilisation (:meth:`Result.friction_utilisation`),
     ``None`` in the summary when not given."""
-    t, v = trace["t_s"], trace["vx_mps"]
-    # distances along the car's trajectory (R13-H: the distance the vehicle travels), the
-    # same as x on a straight stop and the arc in a turn
+    # the vehicle's speed over ground, |(vx, vy)|, and distances along its trajectory
+    # (R13-H: the speed and the distance the vehicle travels): on a straight stop vx and x
+    # to the bit, in a turn the arc, and a car that yaws or spins is at rest only when it
+    # stops sliding, not when its body-frame vx first reaches 0
+    t, v = trace["t_s"], trace_speed(trace)
     x = path_length(trace["x_m"], trace["y_m"])
     t0 = meta.t_brake_start_s
     v0 = float(np.interp(t0, t, v))
@@ -125,13 +133,16 @@ def summarise(trace: dict[str, np.ndarray], meta: RunMeta,
     t_e = float(ts) if stopped else float(t[-1])
     # lane keeping over the stop: from the demand to standstill
     braking = (t >= t0) & (t <= t_e)
+    spin = spin_check(t, trace["vx_mps"], trace["vy_mps"], trace["yaw_rad"], t0, t_e)
     heading_err = heading_error(trace["x_m"], trace["y_m"], trace["yaw_rad"],
                                 meta.path_radius_m, meta.path_offset_m)
     corners = {}
     for c in CORNERS:
         p, pref = trace[f"p_{c}_bar"], trace[f"p_ref_{c}_bar"]
         after = t >= t0 + 0.3          # tracking after the first application has settled
-        moving = after & (v > meta.abs_v_off_mps)
+        # ... until standstill, while faster over ground than the ABS switch-off speed
+        # (with ABS off, 0: without the end at t_e the body's rock at rest would count)
+        moving = after & braking & (v > meta.abs_v_off_mps)
         rms = float(np.sqrt(np.mean((p[moving] - pref[moving]) ** 2))) if moving.any() else 0.0
         corners[c] = {
             "peak_current_A": float(np.max(np.abs(trace[f"I_{c}_A"]))),
@@ -148,6 +159,8 @@ def summarise(trace: dict[str, np.ndarray], meta: RunMeta,
     return {
         "scenario": meta.scenario,
         "stopped": stopped,
+        # the car turned more than 90 deg or slid backwards before it came to rest
+        "spun": spin["spun"],
         "mfdd_mps2": mfdd,
         "stopping_distance_m": sd,
         "t_brake_start_s": t0,
@@ -173,6 +186,8 @@ def summarise(trace: dict[str, np.ndarray], meta: RunMeta,
                                         / (0.5 * meta.vehicle_mass_kg * v0 * v0)),
         "max_lateral_deviation_m": float(np.max(np.abs(trace["path_error_m"][braking]))),
         "max_heading_error_deg": float(np.degrees(np.max(np.abs(heading_err[braking])))),
+        "max_yaw_change_deg": spin["max_yaw_change_deg"],
+        "max_sideslip_deg": spin["max_sideslip_deg"],
         "faults": [dict(f) for f in meta.faults],
         "info_simulated_s": meta.simulated_s,
     }

@@ -68,6 +68,8 @@ class VehicleResult:
 
     vx = property(lambda s: s.x[:, ch.VX])
     vy = property(lambda s: s.x[:, ch.VY])
+    #: CoG speed over ground (m/s), ``hypot(vx, vy)``: ``|vx|`` to the bit while ``vy`` is 0
+    speed = property(lambda s: np.hypot(s.vx, s.vy))
     yaw = property(lambda s: s.x[:, ch.YAW])
     yaw_rate = property(lambda s: s.x[:, ch.YAW_RATE])
     pitch = property(lambda s: s.x[:, ch.PITCH])
@@ -102,17 +104,21 @@ class VehicleResult:
                                                               strict=True)}
 
     def stop_time(self, v_stop: float = 0.01) -> float:
-        """First time the CoG speed falls to ``v_stop`` (m/s); NaN if it never does."""
-        idx = np.nonzero(self.vx <= v_stop)[0]
+        """First time the CoG speed over ground (:attr:`speed`, not the body-frame ``vx``,
+        which is 0 with the car sliding sideways) falls to ``v_stop`` (m/s); NaN if it
+        never does."""
+        idx = np.nonzero(self.speed <= v_stop)[0]
         return float(self.t[idx[0]]) if idx.size else float("nan")
 
     def mean_deceleration(self, v_hi: float, v_lo: float) -> float:
-        """Mean deceleration (m/s^2, > 0) between passing speeds ``v_hi`` and ``v_lo``."""
-        i = int(np.argmax(self.vx <= v_hi))
-        j = int(np.argmax(self.vx <= v_lo))
+        """Mean deceleration (m/s^2, > 0) between passing speeds ``v_hi`` and ``v_lo`` (over
+        ground, :attr:`speed`)."""
+        v = self.speed
+        i = int(np.argmax(v <= v_hi))
+        j = int(np.argmax(v <= v_lo))
         if j <= i:
             return float("nan")
-        return float((self.vx[i] - self.vx[j]) / (self.t[j] - self.t[i]))
+        return float((v[i] - v[j]) / (self.t[j] - self.t[i]))
 
 
 def _torque_table(spec, n_steps: int, dt: float, name: str) -> np.ndarray:
