@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from dehb_io import atomic_savefig, atomic_write_text, json_text
+from scenarios.metrics import trace_speed
 from scenarios.result import CORNERS, Result, trace_columns
 
 
@@ -75,7 +76,7 @@ def run_figures(res: Result) -> dict:
 
     fig = Figure(figsize=(8, 4.5))
     ax = fig.subplots()
-    ax.plot(t, trace["vx_mps"] * 3.6, "k", lw=2, label="vehicle")
+    ax.plot(t, trace_speed(trace) * 3.6, "k", lw=2, label="vehicle (over ground)")
     for c in CORNERS:
         col, ls = styles[c]
         ax.plot(t, trace[f"v_wheel_{c}_mps"] * 3.6, color=col, ls=ls, lw=1, label=c)
@@ -137,12 +138,17 @@ def run_figures(res: Result) -> dict:
 
 
 def stop_sentence(summary: dict) -> str:
-    """Whether and where the car stopped, in words (the report's and the CLI's line)."""
+    """Whether and where the car stopped, in words (the report's and the CLI's line); a
+    car that spun says so first (its figures are those of a slide, not of a stop)."""
+    spun = (f"The car SPUN: it turned {summary['max_yaw_change_deg']:.0f} deg from its "
+            f"heading at the brake demand (side-slip up to "
+            f"{summary['max_sideslip_deg']:.0f} deg) before it came to rest (speeds over "
+            "ground, distances along its path). " if summary.get("spun") else "")
     if summary.get("stopped", True):
-        return (f"The car stopped in {summary['stopping_distance_m']:.2f} m, "
+        return (f"{spun}The car stopped in {summary['stopping_distance_m']:.2f} m, "
                 f"{summary['stop_time_s'] - summary['t_brake_start_s']:.2f} s after the "
                 "brake demand began.")
-    return (f"The car did not stop: {abs(summary['v_end_kmh']):.1f} km/h after "
+    return (f"{spun}The car did not stop: {abs(summary['v_end_kmh']):.1f} km/h after "
             f"{summary['distance_travelled_m']:.1f} m when the run ended; stopping distance "
             "and standstill time are n/a (a longer sim.t_end_s, a higher demand or more "
             "friction would stop it).")
@@ -206,7 +212,8 @@ def write_run(out: Path, res: Result, plots: bool = True, write_trace: bool = Tr
           "", stop_sentence(summary), "", _md_table(summary), "",
           f"Lane keeping over the stop: max lateral deviation "
           f"{summary['max_lateral_deviation_m']:.3f} m, max heading error "
-          f"{summary['max_heading_error_deg']:.2f} deg", ""]
+          f"{summary['max_heading_error_deg']:.2f} deg, max yaw change "
+          f"{summary['max_yaw_change_deg']:.2f} deg", ""]
     if summary.get("regen_enabled"):
         md += [f"Regeneration (motors first, series blending): "
                f"{summary['energy_recovered_J'] / 1e3:.1f} kJ recovered at the battery, "
@@ -249,6 +256,10 @@ def write_comparison(a_dir: Path, b_dir: Path, out: Path) -> dict:
         fb = "n/a" if row["b"] is None else f"{row['b']:.4g}"
         fr = "n/a" if row["a_vs_b"] is None else f"{100 * row['a_vs_b']:+.1f} %"
         lines.append(f"| {k} | {fa} | {fb} | {fr} |")
+    for tag, s in (("A", sa), ("B", sb)):
+        if s.get("spun"):
+            lines += ["", f"{tag} ({s['scenario']}) spun: its figures are those of a slide "
+                      "to rest, not of a straight stop."]
 
     from matplotlib.figure import Figure
 
@@ -256,7 +267,9 @@ def write_comparison(a_dir: Path, b_dir: Path, out: Path) -> dict:
     axs = fig.subplots(2, 2, sharex=True)
     for tr, s, col in ((ta, sa, "k"), (tb, sb, "tab:red")):
         t = tr["t_s"]
-        axs[0, 0].plot(t, tr["vx_mps"] * 3.6, color=col, label=s["scenario"])
+        # speed over ground (a hand-made trace without vy_mps: its vx)
+        v = trace_speed(tr) if "vy_mps" in tr else tr["vx_mps"]
+        axs[0, 0].plot(t, v * 3.6, color=col, label=s["scenario"])
         axs[0, 1].plot(t, tr["p_FL_bar"], color=col, lw=1)
         axs[1, 0].plot(t, sum(tr[f"I_{c}_A"] for c in CORNERS), color=col, lw=1)
         axs[1, 1].plot(t, sum(tr[f"E_el_{c}_J"] for c in CORNERS), color=col)

@@ -102,6 +102,7 @@ METRICS: tuple[tuple[str, str, str], ...] = (
     ("abs_cycles", "int64", "ABS cycles, four corners"),
     ("longest_lock_s", "float64", "longest wheel lock, any corner [s]"),
     ("stopped", "bool", "at rest before the end of the run"),
+    ("spun", "bool", "turned more than 90 deg or slid backwards before rest"),
 )
 METRIC_NAMES = tuple(m[0] for m in METRICS)
 
@@ -289,6 +290,7 @@ def _metrics(summary: Mapping) -> dict:
         "abs_cycles": int(sum(c["abs_cycles"] for c in corners)),
         "longest_lock_s": _finite(max(c["longest_lock_s"] for c in corners)),
         "stopped": bool(summary["stopped"]),
+        "spun": bool(summary["spun"]),
     }
 
 

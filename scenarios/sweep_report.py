@@ -125,11 +125,13 @@ def _markdown(plan, table, ok, status, metrics, pngs) -> str:
     spec = plan.spec
     n = len(status)
     stopped = sum(v is True for v in table.column("stopped").to_pylist())
+    spun = sum(v is True for v in table.column("spun").to_pylist())
     lines = [f"# Sweep {plan.source.name}", "",
              f"Base scenario `{plan.base_path.name}`, sample {spec.sample}"
              + (f" (n {spec.n}, seed {spec.seed})" if spec.sample != "grid" else "")
              + f": {n} runs, {int(ok.sum())} ok, {n - int(ok.sum())} rejected by the run, "
-             f"{stopped} at rest before the end.", "",
+             f"{stopped} at rest before the end, {spun} spun (more than 90 deg of yaw "
+             "or sliding backwards).", "",
              "Axes: " + ", ".join(f"`{a}`" for a in plan.axes)
              + ". The table: `results.parquet`, `results.csv` (one row per run).", "",
              "| metric | min | median | max |", "|---|---|---|---|"]

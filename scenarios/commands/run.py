@@ -54,12 +54,14 @@ def run(args) -> int:
             print(json_text(summary))
             continue
         timing = f"{res.meta.simulated_s:.2f} s simulated in {res.meta.wall_s:.2f} s"
+        spun = " SPUN (turned more than 90 deg or slid backwards)," if summary["spun"] else ""
         if summary["stopped"]:
-            print(f"{sc.name}: MFDD {_num(summary['mfdd_mps2'], '.3f')} m/s^2, stopping "
+            print(f"{sc.name}:{spun} MFDD {_num(summary['mfdd_mps2'], '.3f')} m/s^2, stopping "
                   f"distance {summary['stopping_distance_m']:.2f} m, energy "
                   f"{summary['energy_total_J']:.1f} J ({timing}) -> {dest}/")
         else:
-            print(f"{sc.name}: {stop_sentence(summary).split(';')[0]} ({timing}) -> {dest}/")
+            line = stop_sentence({**summary, "spun": False}).split(";")[0]
+            print(f"{sc.name}:{spun} {line} ({timing}) -> {dest}/")
     return 0
 
 
