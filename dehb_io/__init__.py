@@ -36,7 +36,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from dehb_io.errors import MAX_SHOWN, InputError, referenced, referenced_by, shown
+from dehb_io.errors import MAX_SHOWN, InputError, note, referenced, referenced_by, shown
 from dehb_io.jsonout import NullBecause, json_safe, json_text, read_json
 from dehb_io.reading import (
     MAX_INPUT_BYTES,
@@ -60,7 +60,7 @@ __all__ = [
     "MAX_INPUT_BYTES", "MAX_SHOWN", "MAX_YAML_DEPTH", "MAX_YAML_NODES", "InputError",
     "NullBecause", "atomic_savefig", "atomic_write_bytes", "atomic_write_text",
     "check_keys", "check_out_dir", "check_out_file", "ensure_out_dir", "json_safe",
-    "json_text", "new_file_mode", "read_json", "read_text", "read_yaml", "referenced",
+    "json_text", "new_file_mode", "note", "read_json", "read_text", "read_yaml", "referenced",
     "referenced_by", "require_int_arg", "require_mapping", "require_number", "run_folder",
     "safe_folder_name", "shown",
 ]

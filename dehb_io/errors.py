@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import os
 import reprlib
+import sys
 
 #: longest text an error line quotes of a user's value (longer ones end in "...")
 MAX_SHOWN = 60
@@ -75,3 +76,18 @@ def referenced(source, key: str):
         if source is not None and exc.source == _shown_path(source):
             raise
         raise referenced_by(exc, source, key) from None
+
+
+#: notes already printed in this process: a file read once per scenario of a sweep or a
+#: catalogue says its note once, not 10^4 times
+_NOTED: set[str] = set()
+
+
+def note(source, key: str | None, message: str) -> None:
+    """Print ``dehb: note: FILE: KEY: message`` on stderr, once per process: an input that
+    is accepted but read with a simplification the user should know of (a ``.tir`` of a
+    newer Magic Formula read with the older equations).  Not an error: nothing stops."""
+    line = str(InputError(source, key, message))
+    if line not in _NOTED:
+        _NOTED.add(line)
+        print(f"dehb: note: {line}", file=sys.stderr)

@@ -7,6 +7,31 @@ contact model, shape table ...), so nothing is dropped silently.  Combined-slip
 coefficients that a file does not carry (PAC2002 files often do not) are taken
 from ``params/mf_combined_defaults.yaml`` and listed in ``defaulted_keys``.
 
+Which Magic Formula a file was fitted for is its ``[MODEL]`` key ``PROPERTY_FILE_FORMAT``
+(TNO's own files say ``'MF-TYRE'`` and give the version in ``FITTYP``).  dehb evaluates the
+MF 5.2 / PAC2002 equations at zero camber (:mod:`vehicle.tyre`), so:
+
+==========================  =================================================================
+format                      read as
+==========================  =================================================================
+PAC2002, MF_05, MF_52       as they are, silently: the MF 5.x family, whose pure- and
+(FITTYP 5, 6, 52)           combined-slip equations at zero camber are the ones dehb uses
+MF_61, MF_62                with a one-line note on stderr: MF 6.1 / 6.2 add inflation-
+(FITTYP 61, 62)             pressure terms (PPX*, PPY*, ... which vanish at the nominal
+                            pressure NOMPRES) and a few others (camber, turn slip, the
+                            speed-dependent free radius); at zero camber and NOMPRES their
+                            Fx and Fy are MF 5.2's with PKY4 (read) in Ky.  The pressure
+                            terms are not applied: the forces are those at NOMPRES, whatever
+                            the file's INFLPRES (the note says when the two differ)
+no PROPERTY_FILE_FORMAT     as PAC2002, with a note: hand-written and trimmed files drop the
+(nor FITTYP)                [MODEL] section, and every coefficient is range-checked anyway;
+                            refusing them would block files that read correctly
+anything else (PAC89,       refused (exit 2, naming the file and PROPERTY_FILE_FORMAT): those
+PAC94, PAC_MC, a typo)      use other coefficient sets or equations (PAC94's B1..B13,
+                            PAC_MC's motorcycle camber), which read as PAC2002 would give
+                            silently wrong forces
+==========================  =================================================================
+
 Example
 -------
 >>> from vehicle.tir import read_tir
@@ -26,6 +51,7 @@ from pathlib import Path
 from dehb_io import (
     InputError,
     check_keys,
+    note,
     read_text,
     read_yaml,
     require_mapping,
@@ -59,6 +85,15 @@ MF_KEYS = MF_REQUIRED + MF_NEUTRAL_ZERO + MF_SCALING + MF_COMBINED + tuple(MF_NO
 
 #: optional keys kept beside the coefficients: the car's tyre geometry
 GEOMETRY_KEYS = ("VERTICAL_STIFFNESS", "WIDTH", "BREFF", "DREFF", "FREFF")
+
+#: PROPERTY_FILE_FORMAT (upper case, without ``_ - . `` and blanks) -> the Magic Formula
+#: family dehb reads it as (module docstring): "5" silently, "6" with a note
+TIR_FORMATS = {"PAC2002": "5", "MF05": "5", "MF52": "5", "MF61": "6", "MF62": "6"}
+#: TNO's FITTYP (with PROPERTY_FILE_FORMAT 'MF-TYRE' or none) -> the same families:
+#: 5 and 6 are MF-Tyre 5.0 / 5.2, 52 MF 5.2, 61 and 62 MF 6.1 / 6.2
+TIR_FITTYP = {5: "5", 6: "5", 52: "5", 61: "6", 62: "6"}
+#: the keys read for the format decision and its note (not model coefficients)
+_FORMAT_KEYS = ("PROPERTY_FILE_FORMAT", "FITTYP", "INFLPRES", "NOMPRES")
 
 _LINE = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*=\s*(.*?)\s*$")
 
@@ -317,6 +352,7 @@ def read_tir(path) -> TyreParams:
     raw: dict[str, str] = {}
     where: dict[tuple[str, str], int] = {}       # (section, KEY) -> line
     used_in: dict[str, tuple[str, int]] = {}     # KEY -> (section, line), used keys only
+    meta: dict[str, tuple[str, str]] = {}        # format keys -> (value text, key as spelt)
     section, in_table = "", False
     for n, line in enumerate(text.splitlines(), start=1):
         s = line.strip()
@@ -337,6 +373,8 @@ def read_tir(path) -> TyreParams:
                              f"(line {where[section, key]} and line {n}; .tir keys are "
                              "case-insensitive); give each key once")
         where[section, key] = n
+        if key in _FORMAT_KEYS:
+            meta.setdefault(key, (m.group(2), m.group(1)))
         if key in MF_KEYS or key in ("FZMIN", "FZMAX") or key in GEOMETRY_KEYS:
             if key in used_in:
                 raise InputError(p, m.group(1), f"given in two sections ([{used_in[key][0]}] "
@@ -353,6 +391,7 @@ def read_tir(path) -> TyreParams:
             raw.setdefault(key, "")
     if not raw:
         raise InputError(p, None, "no KEY = value lines: not a .tir file")
+    format_note = _format_note(meta, p)
 
     coeffs: dict[str, float] = {}
     for key in (*MF_KEYS, "FZMIN", "FZMAX"):
@@ -403,7 +442,67 @@ def read_tir(path) -> TyreParams:
     _check_derived(coeffs, p, (fz_lo, fz_hi))
     ignored = sorted(k for k in raw if k not in MF_KEYS and k not in ("FZMIN", "FZMAX")
                      and k not in GEOMETRY_KEYS)
+    if format_note is not None:          # only for a file that is used: errors come first
+        note(p, *format_note)
     return TyreParams("mf", coeffs, str(p), ignored, defaulted, (fz_lo, fz_hi))
+
+
+def _text_value(text: str) -> str:
+    return text.split("$", 1)[0].strip().strip("'\"").strip()
+
+
+def _format_note(meta: dict[str, tuple[str, str]], src) -> tuple[str, str] | None:
+    """The Magic Formula family of a ``.tir`` from its PROPERTY_FILE_FORMAT (or FITTYP):
+    None for the MF 5.x family dehb reads as it is, ``(key, note)`` for one read with a
+    simplification (module docstring); an unknown format raises :class:`InputError`."""
+    fmt = _text_value(meta["PROPERTY_FILE_FORMAT"][0]) if "PROPERTY_FILE_FORMAT" in meta else None
+    norm = re.sub(r"[\s_.\-]", "", fmt or "").upper()
+    key = "PROPERTY_FILE_FORMAT"
+    if fmt is None or norm == "MFTYRE":
+        if "FITTYP" in meta:
+            key = meta["FITTYP"][1]
+            text = _text_value(meta["FITTYP"][0])
+            try:
+                fittyp = float(text)
+            except ValueError:
+                fittyp = None
+            family = TIR_FITTYP.get(int(fittyp)) if fittyp is not None and \
+                fittyp == int(fittyp) else None
+            if family is None:
+                raise InputError(src, key, f"{shown(text)} is not a Magic Formula version "
+                                 "dehb reads (5, 6, 52: MF 5.x; 61, 62: MF 6.x)")
+            what = str(int(fittyp))
+        elif fmt is None:
+            return key, ("missing: read as PAC2002 (MF 5.2), the equations dehb has; "
+                         "give PROPERTY_FILE_FORMAT = 'PAC2002' in [MODEL] to say so")
+        else:
+            return key, (f"{shown(fmt)} without FITTYP: read as PAC2002 (MF 5.2), the "
+                         "equations dehb has")
+    else:
+        family = TIR_FORMATS.get(norm)
+        if family is None:
+            raise InputError(src, meta["PROPERTY_FILE_FORMAT"][1],
+                             f"{shown(fmt)} is not a Magic Formula dehb reads: PAC2002, "
+                             "MF_05 or MF_52 (the MF 5.2 family, read as they are), MF_61 or "
+                             "MF_62 (read at zero camber and the nominal pressure); another "
+                             "format's coefficients would give wrong forces")
+        what = fmt
+    if family == "5":
+        return None
+    message = (f"{shown(what, quote=False)} (MF 6.x) read with the MF 5.2 / PAC2002 "
+               "equations, which it reduces to at zero camber and the nominal pressure: "
+               "the inflation-pressure terms and the other 6.x-only terms are not modelled")
+    pressures = {}
+    for k in ("INFLPRES", "NOMPRES"):
+        try:
+            pressures[k] = float(_text_value(meta[k][0]))
+        except (KeyError, ValueError):
+            pass
+    if len(pressures) == 2 and pressures["NOMPRES"] > 0 and not math.isclose(
+            pressures["INFLPRES"], pressures["NOMPRES"], rel_tol=0.01):
+        message += (f"; the file's INFLPRES {pressures['INFLPRES']:g} Pa is not its NOMPRES "
+                    f"{pressures['NOMPRES']:g} Pa: the forces are those at NOMPRES")
+    return key, message
 
 
 def peak_friction(tyre: TyreParams, fz):
