@@ -38,7 +38,7 @@ from controllers import driver as drv
 from controllers import pid
 from controllers import slip_abs as sa
 from controllers import supervisor as sv
-from dehb_io import InputError, referenced
+from dehb_io import InputError, referenced, referenced_by
 from dehb_io.jit import borrow
 from scenarios.result import (
     CORNER_COLUMNS,
@@ -52,7 +52,7 @@ from scenarios.schema import Scenario
 from vehicle import chassis as ch
 from vehicle import powertrain as pw
 from vehicle.ideal_stop import tyre_peak_slip_per_friction, tyre_relaxation_length
-from vehicle.parameters import TYRE_SETS, check_vehicle_tyre, load_vehicle, vehicle_path
+from vehicle.parameters import check_vehicle_tyre, load_vehicle, tyre_file, vehicle_path
 from vehicle.tir import load_tyre, with_scaling
 
 N_VCOL = len(VEHICLE_COLUMNS)
@@ -308,9 +308,7 @@ def _loop(xv, pv, road, xc, cp, cs, gains, abst, ap, abs_on, abs_slip, t_start, 
 def _tyre(sc: Scenario):
     """The scenario's tyre set (the schema has checked that it exists and that its model
     is ``sc.tyre_model``)."""
-    if sc.tyre_file in TYRE_SETS:
-        return load_tyre(TYRE_SETS[sc.tyre_file][1])
-    return load_tyre(sc.tyre_file)
+    return load_tyre(tyre_file(sc.tyre_file))
 
 
 def _road(sc: Scenario) -> np.ndarray:
@@ -355,7 +353,11 @@ def prepare(sc: Scenario) -> dict:
         try:
             gains_sets.append(pid.load_pid_gains(d.name) if sc.pid_gains == "default"
                               else pid.load_pid_gains(d.name, sc.pid_gains))
-        except InputError:
+        except InputError as exc:
+            # a gains file without this design is the design's problem; any other (a
+            # malformed or missing file, a gain out of range) is the file's, named with it
+            if exc.key != "designs" or not exc.message.startswith("no gains for design"):
+                raise referenced_by(exc, src, "actuator.gains") from None
             where = ("controllers/params/pid.yaml" if sc.pid_gains == "default"
                      else sc.pid_gains)
             raise InputError(sc.source, "actuator.design",
@@ -390,8 +392,10 @@ def prepare(sc: Scenario) -> dict:
     # settings and the discs' thermal parameters: read here once, not per run of a sweep
     driver = drv.default_driver_params()
     supervisor = sv.load_supervisor_params()
-    thp = thm.pack_thermal(thm.load_thermal_params(
-        thm.THERMAL_FILE if sc.thermal_params == "default" else sc.thermal_params))
+    # read (and checked) whether or not thermal.enabled: a wrong reference is named either way
+    with referenced(src, "thermal.params"):
+        thp = thm.pack_thermal(thm.load_thermal_params(
+            thm.THERMAL_FILE if sc.thermal_params == "default" else sc.thermal_params))
     return {"params": params, "designs": designs, "vehicle": vp, "tyre": tp, "pv": pv,
             "cp": cp, "gains": gains, "ctrl_cycle": cycle, "ap": ap, "pt": pt, "bp": bp,
             "driver": driver, "supervisor": supervisor, "thp": thp}

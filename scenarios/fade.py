@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from actuator import thermal as thm
-from dehb_io import json_text
+from dehb_io import json_text, referenced
 from scenarios.schema import Scenario
 
 REACCEL_MPS2 = 3.5
@@ -45,8 +45,9 @@ def fade_series(sc: Scenario, n_stops: int = 10, reaccel_mps2: float = REACCEL_M
         pr = res.prepared
         start, end = pr["thermal_state_start"], pr["thermal_state"]
         xs0 = start.copy() if xs0 is None else xs0
-        thp = thm.pack_thermal(thm.load_thermal_params(
-            thm.THERMAL_FILE if sc.thermal_params == "default" else sc.thermal_params))
+        with referenced(sc.source, "thermal.params"):
+            thp = thm.pack_thermal(thm.load_thermal_params(
+                thm.THERMAL_FILE if sc.thermal_params == "default" else sc.thermal_params))
         s = summarise(res.trace, res.meta)
         if not s["stopped"] or s["mfdd_mps2"] is None or isinstance(s["mfdd_mps2"], NullBecause):
             from dehb_io import InputError

@@ -40,7 +40,7 @@ from pydantic_core import PydanticCustomError
 
 from dehb_io import InputError, read_yaml, require_mapping, shown
 from vehicle.chassis import DT_MAX
-from vehicle.parameters import TYRE_SETS
+from vehicle.parameters import resolve_tyre
 
 VEHICLE_DT_MAX = DT_MAX   # s, the largest 14-DoF step vehicle/chassis.py vouches for
 SCENARIO_DIR = Path(__file__).resolve().parent
@@ -462,7 +462,8 @@ def _ref(value: str, folder: Path, src, key: str) -> str:
     p = Path(value)
     path = p if p.is_absolute() else (folder / p).resolve()
     if not path.is_file():
-        raise InputError(src, key, f"no such file: {value}")
+        why = "is a folder, not a file" if path.is_dir() else "no such file"
+        raise InputError(src, key, f"{why}: {value}")
     return str(path)
 
 
@@ -479,16 +480,8 @@ def _tyre_set(m: Tyre, folder: Path, src) -> tuple[str, str]:
     file = m.file or DEFAULT_TYRE_SET[m.model or "mf"]
     if file == "default":
         file = DEFAULT_TYRE_SET[m.model or "mf"]
-    ref = _ref(file, folder, src, "tyre.file")
-    if ref in TYRE_SETS:
-        model = TYRE_SETS[ref][0]
-    elif ref.endswith(".tir"):
-        model = "mf"
-    elif ref.endswith((".yaml", ".yml")):
-        model = "dugoff"
-    else:
-        raise InputError(src, "tyre.file", f"unknown tyre set {file!r} "
-                         f"({', '.join(TYRE_SETS)}, or a .tir / .yaml path)")
+    # the resolver dehb tyre uses too (vehicle.parameters.resolve_tyre)
+    model, ref = resolve_tyre(file, folder, src, "tyre.file")
     if m.model is not None and m.model != model:
         kind = {"mf": "a Magic Formula (.tir)", "dugoff": "a Dugoff (.yaml)"}[model]
         raise InputError(src, "tyre.model", f"{m.model!r} contradicts tyre.file {file!r}, "
@@ -574,7 +567,7 @@ def _absolute_refs(data: dict, folder: Path) -> dict:
     if "vehicle" in data:
         data["vehicle"] = fix(data["vehicle"])
     for sec, keys in (("tyre", ("file",)), ("actuator", ("design", "params", "gains")),
-                      ("abs", ("params",))):
+                      ("abs", ("params",)), ("thermal", ("params",))):
         if isinstance(data.get(sec), dict):
             s = dict(data[sec])
             for k in keys:

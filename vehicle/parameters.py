@@ -29,6 +29,50 @@ DUGOFF_DRY = PARAMS_DIR / "dugoff_dry_asphalt.yaml"
 TYRE_SETS = {**{p.stem: ("mf", p) for p in sorted(TYRE_DIR.glob("*.tir"))},
              "dugoff_dry_asphalt": ("dugoff", DUGOFF_DRY)}
 
+#: suffixes that make a tyre reference a file (any case: ``Sedan.TIR``) rather than a name
+TYRE_SUFFIXES = {".tir": "mf", ".yaml": "dugoff", ".yml": "dugoff"}
+
+
+def resolve_tyre(value: str, folder=None, src=None, key: str | None = None) -> tuple[str, str]:
+    """``(model, ref)`` of a tyre reference, as scenario files (``tyre.file``) and ``dehb
+    tyre`` take it: the one resolver, so that a name accepted in one place is in the other.
+
+    A shipped set's name (:data:`TYRE_SETS`: ``sedan_pac2002``, ``dugoff_dry_asphalt``)
+    stays the name.  Anything else that ends in ``.tir`` / ``.yaml`` / ``.yml``, holds a
+    ``/`` or exists is a path, relative to ``folder`` (the current folder when None), and must be a
+    regular file; ``ref`` is then its absolute path.  The model follows from the set or the
+    suffix.  ``src`` and ``key`` name the reference in errors (the scenario file and
+    ``tyre.file``); without ``src`` (a command-line argument) the value itself is the
+    subject of the line, ``nope.tir: no such file``, as for any file given on the line."""
+    if value in TYRE_SETS:
+        return TYRE_SETS[value][0], value
+    p = Path(value)
+    path = (p if p.is_absolute() else (Path(folder) if folder else Path.cwd()) / p).resolve()
+    if p.suffix.lower() in TYRE_SUFFIXES or "/" in value or "\\" in value or path.exists():
+        if not path.is_file():
+            why = "is a folder, not a file" if path.is_dir() else "no such file"
+            if src is None:
+                raise InputError(value, key, why)
+            raise InputError(src, key, f"{why}: {value}")
+        model = TYRE_SUFFIXES.get(path.suffix.lower())
+        if model is None:
+            raise InputError(src if src is not None else value, key, "a tyre file must be "
+                             ".tir (Magic Formula) or .yaml (Dugoff)")
+        return model, str(path)
+    known = ", ".join(TYRE_SETS)
+    if src is None:
+        raise InputError(value, key, f"no such file, nor a shipped tyre set ({known})")
+    raise InputError(src, key, f"unknown tyre set {shown(value)} ({known}, or a .tir / "
+                     ".yaml path)")
+
+
+def tyre_file(ref) -> Path:
+    """The file of a tyre reference resolved by :func:`resolve_tyre` (a set's name or a
+    path)."""
+    s = str(ref)
+    return TYRE_SETS[s][1] if s in TYRE_SETS else Path(s)
+
+
 # key -> (lowest, highest, why).  bev_midsize.yaml's values for scale in brackets.
 VEHICLE_RANGES: dict[str, tuple[float, float, str]] = {
     "mass_kg": (500.0, 4000.0, "a passenger car or light van: quadricycles start below "
@@ -92,7 +136,9 @@ GYRATION_RANGES = {"body_roll_inertia_kg_m2": (0.3, 1.5),
 # negative real axis and 2.83 on the imaginary one; 2.5 keeps a margin.
 RK4_LAMBDA_DT_MAX = 2.5
 
-_VEHICLE_SETS = ("bev_midsize",)
+#: the shipped vehicle sets (vehicle/params/NAME.yaml); bev_midsize_suv_tyre is bev_midsize
+#: with its rolling radius left to the tyre, for suv_pac2002 (that file's header)
+_VEHICLE_SETS = ("bev_midsize", "bev_midsize_suv_tyre")
 
 
 def vehicle_path(name_or_path) -> Path:
@@ -153,7 +199,8 @@ def check_vehicle_tyre(v: dict, tyre: TyreParams, src, tyre_src=None) -> None:
     if r0 is not None and not 0.85 <= r / r0 <= 1.02:
         raise InputError(src if key_r else tsrc, key_r or "UNLOADED_RADIUS",
                          f"rolling radius {r:.3g} m on a tyre of unloaded radius {r0:g} m "
-                         f"({tsrc}) is {r / r0:.2f} r0; a loaded tyre rolls on 0.85 .. 1.02 r0")
+                         f"({tsrc}) is {r / r0:.2f} r0; a loaded tyre rolls on 0.85 .. 1.02 r0"
+                         + (_radius_advice(v, tyre, src) if key_r else ""))
     iw, mu = v["wheel_spin_inertia_kg_m2"], v["unsprung_mass_per_wheel_kg"]
     key_kt = ("tyre_vertical_stiffness_N_per_m" if "tyre_vertical_stiffness_N_per_m" in v
               else "unsprung_mass_per_wheel_kg")
@@ -173,6 +220,31 @@ def check_vehicle_tyre(v: dict, tyre: TyreParams, src, tyre_src=None) -> None:
                              f"RK4 at {DT_MAX:g} s can follow (|lambda| dt <= "
                              f"{RK4_LAMBDA_DT_MAX:g}); with wheel_spin_inertia_kg_m2 = "
                              f"{iw:g}, unsprung_mass_per_wheel_kg = {mu:g}")
+
+
+def _radius_advice(v: dict, tyre: TyreParams, src) -> str:
+    """What to do when a vehicle file's rolling_radius_m does not fit the tyre: a measured
+    radius belongs to the tyre it was measured on (bev_midsize's 0.336 m to the Sedan
+    tyre), so the car on another tyre should take that tyre's own radius."""
+    own = {k: x for k, x in v.items() if k != "rolling_radius_m"}
+    try:
+        r_own = tyre_geometry(own, tyre)[0]
+    except ValueError:
+        return ""
+    r0 = tyre.coeffs["UNLOADED_RADIUS"]
+    if not (0.2 <= r_own <= 0.6 and 0.85 <= r_own / r0 <= 1.02):
+        return ""                     # the tyre's own radius would not do either
+    here = Path(src).resolve() if src is not None else None
+    fits = []
+    for name, path in vehicle_sets().items():
+        if path.resolve() == here:
+            continue
+        r = read_yaml(path).get("rolling_radius_m")
+        if r is None or (isinstance(r, (int, float)) and 0.85 <= r / r0 <= 1.02):
+            fits.append(name)
+    return (f": this vehicle's rolling_radius_m was set for another tyre; leave it out to "
+            f"take the tyre's ({r_own:.3f} m from its file)"
+            + (f", or use the vehicle set {' or '.join(fits)}" if fits else ""))
 
 
 def load_vehicle(name_or_path="bev_midsize") -> dict:

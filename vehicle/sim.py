@@ -10,7 +10,14 @@ from numba import njit
 
 from dehb_io.jit import borrow
 from vehicle import chassis as ch
-from vehicle.parameters import check_vehicle_tyre, default_tyre, load_vehicle, vehicle_path
+from vehicle.parameters import (
+    check_vehicle_tyre,
+    default_tyre,
+    load_vehicle,
+    resolve_tyre,
+    tyre_file,
+    vehicle_path,
+)
 from vehicle.tir import TyreParams, load_tyre
 
 
@@ -144,8 +151,9 @@ def simulate(vehicle="bev_midsize", tyre: str | TyreParams = "mf", *,
         Parameter-set name / YAML path (:func:`vehicle.parameters.load_vehicle`)
         or an already loaded dict.
     tyre : str or TyreParams
-        ``"mf"`` / ``"dugoff"`` (the default dry-asphalt sets), a ``.tir`` / Dugoff
-        ``.yaml`` path, or a loaded :class:`~vehicle.tir.TyreParams`.
+        ``"mf"`` / ``"dugoff"`` (the default dry-asphalt sets), a shipped set's name
+        (``suv_pac2002``), a ``.tir`` / Dugoff ``.yaml`` path, or a loaded
+        :class:`~vehicle.tir.TyreParams`.
     brake_torque, drive_torque : float, (4,) or callable ``t -> (4,)``
         N m per wheel (FL, FR, RL, RR). A callable is sampled on the time grid.
     v0 : float
@@ -180,8 +188,8 @@ def simulate(vehicle="bev_midsize", tyre: str | TyreParams = "mf", *,
         tp = tyre
     elif tyre in ("mf", "dugoff"):
         tp = default_tyre(tyre)
-    else:
-        tp = load_tyre(tyre)
+    else:       # a shipped set's name or a path, as a scenario's tyre.file
+        tp = load_tyre(tyre_file(resolve_tyre(str(tyre))[1]))
     if not isinstance(vehicle, dict):
         check_vehicle_tyre(vp, tp, vehicle_path(vehicle))
     p = ch.pack_params(vp, tp, grade_rad=grade_rad)

@@ -1,15 +1,17 @@
-"""``dehb tyre FILE --fz N``: pure-slip curves of a tyre model at zero camber."""
+"""``dehb tyre FILE --fz N``: pure-slip curves of a tyre model at zero camber.  FILE is a
+shipped tyre set's name (``dehb list``) or a path, resolved as a scenario's ``tyre.file``
+is (:func:`vehicle.parameters.resolve_tyre`)."""
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 from dehb_io import InputError, json_text, shown
 
 
 def add_arguments(parser):
-    parser.add_argument("file", help=".tir (Magic Formula) or Dugoff .yaml tyre file")
+    parser.add_argument("file", help="a shipped tyre set (sedan_pac2002, dugoff_dry_asphalt; "
+                        "dehb list) or a .tir (Magic Formula) / Dugoff .yaml tyre file")
     # parsed in run() so that a bad value is one InputError line, not argparse usage text
     parser.add_argument("--fz", required=True,
                         help="vertical load, N, inside the tyre's FZMIN .. FZMAX")
@@ -18,10 +20,11 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
+    from vehicle.parameters import resolve_tyre, tyre_file
     from vehicle.tyre_curves import curves_report, tyre_curves, write_tyre_curves
 
-    if not Path(args.file).is_file():
-        raise InputError(args.file, None, "no such file")
+    # a missing file, a folder, an unknown name: one line naming FILE, before the load
+    path = tyre_file(resolve_tyre(args.file)[1])
     try:
         fz = float(args.fz)
     except ValueError:
@@ -29,7 +32,7 @@ def run(args) -> int:
     if not math.isfinite(fz) or fz < 0:
         raise InputError(args.file, "--fz", f"expected a finite load >= 0 N, got {shown(args.fz)}")
     args.fz = fz
-    tyre, c, summary = tyre_curves(args.file, fz, key="--fz")
+    tyre, c, summary = tyre_curves(path, fz, key="--fz")
     if args.out:
         write_tyre_curves(args.out, c, tyre, fz)
     if args.json:

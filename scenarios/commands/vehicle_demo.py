@@ -7,7 +7,8 @@ def add_arguments(parser):
     parser.add_argument("--out", metavar="DIR", required=True, help="folder for PNG + JSON")
     parser.add_argument("--vehicle", default="bev_midsize", help="parameter set name or YAML")
     parser.add_argument("--tyre", default="mf",
-                        help="'mf' (Sedan PAC2002 .tir), 'dugoff', or a tyre file")
+                        help="'mf' (Sedan PAC2002 .tir), 'dugoff', a shipped tyre set "
+                        "(dehb list) or a tyre file")
 
 
 def run(args) -> int:
