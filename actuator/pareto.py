@@ -247,8 +247,10 @@ class ParetoResult:
         """``pareto.csv``: one row per non-dominated design, the variables in the design
         file's units, then every objective of both sets and the peak voltage (units in
         the column names)."""
+        # an empty front (no feasible design) has no outputs: its header still names the
+        # objectives, so the file reads as the same table with no rows
         extra = tuple(k for k in (*self.keys, *ALL_OBJECTIVES, "V_max_V", "E_el_Wh")
-                      if k in self.outputs)
+                      if k in self.outputs or (len(self.X) == 0 and k in self.keys))
         cols = [c for c, _ in FILE_COLUMNS] + list(dict.fromkeys(extra))
         lines = [",".join(cols)]
         for i in range(len(self.X)):

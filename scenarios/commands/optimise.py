@@ -40,7 +40,8 @@ from dehb_io import InputError, json_text, require_int_arg
 def add_arguments(p):
     p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     p.add_argument("--generations", type=int, default=None,
-                   help="maximum generations (default 300 for the GA, 120 for NSGA-II)")
+                   help="maximum generations (default 300 for the GA, 120 for NSGA-II); "
+                        "for DE its maximum iterations (default 400)")
     p.add_argument("--pop", type=int, default=PAPER_POP,
                    help=f"GA population, even (default {PAPER_POP}, the paper's)")
     p.add_argument("--stall", type=int, default=30,
@@ -99,6 +100,9 @@ def run(args) -> int:
         return _run_closed_loop(args)
     if args.method == "nsga2":
         return _run_nsga2(args)
+    # DE's maximum iterations are its generations: --generations caps both methods, and
+    # each keeps its own default (300 for the GA, 400 for DE) when it is not given
+    de_iterations = 400 if args.generations is None else args.generations
     if args.generations is None:
         args.generations = 300
     require_int_arg(args.seed, "--seed", 0, MAX_SEED, "a 32-bit random seed")
@@ -123,7 +127,7 @@ def run(args) -> int:
                               stall=args.stall, ranges=ranges,
                               progress=None if not args.quiet else False))
     if method in ("de", "both") and not (results and results[0].interrupted):
-        results.append(run_de(params, args.seed, ranges=ranges))
+        results.append(run_de(params, args.seed, ranges=ranges, maxiter=de_iterations))
     reports = [optimiser_report(r, params, ranges) for r in results]
     if args.out:
         write_optimiser_outputs(Path(args.out), results, reports)
@@ -169,12 +173,19 @@ def _run_nsga2(args) -> int:
               + (f" (NSGA-II's own front {res.hypervolume_nsga2:.5g}, then refined)"
                  if res.refined else "")
               + (" (interrupted)" if res.interrupted else ""))
-        for k in res.keys:
+        if len(res.F) == 0:
+            # no design met the Section 3.3 constraints: not bad input but a result, reported
+            # as the GA reports an INFEASIBLE optimum (exit status 0); the files hold the
+            # empty front (pareto.csv: its header only, pareto.json: n_front 0)
+            print("  no feasible design found: the front is empty (more --generations or a "
+                  "larger --pop may find one)")
+        for k in res.keys if len(res.F) else ():
             print(f"  {k:10s} {rep['front_min'][k]:.5g} .. {rep['front_max'][k]:.5g}")
         for label, pt in rep["reference_designs"].items():
             vals = ", ".join(f"{k} {pt['outputs'][k]:.4g}" for k in res.keys)
+            dom = pt["dominated_by_front"]
             print(f"  {label}: {vals}; {'feasible' if pt['feasible'] else 'infeasible'}, "
-                  f"dominated by the front: {pt['dominated_by_front']}")
+                  f"dominated by the front: {'n/a (empty front)' if dom is None else dom}")
     if res.interrupted:
         print("dehb optimise: interrupted; front of the last finished generation reported"
               + (f" and written to {args.out}" if args.out else ""), file=sys.stderr)

@@ -19,7 +19,7 @@ def run(args) -> int:
     # 2 points make a line; 10001 resolve any Table 1 range far below its rounding
     require_int_arg(args.points, "--points", 2, 10001, "points per sweep")
     params = load_corner_params(args.params)
-    base = get_design(args.base)
+    base = get_design(args.base, None, "--base")   # the error names this command's flag
     if base.catalogue_motor:
         raise InputError(None, "--base", f"design {base.name!r} has a catalogue motor; the "
                          "sweeps need the rotor geometry (D_rot_mm, L_rot_mm, n_coils)")
