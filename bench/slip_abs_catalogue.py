@@ -304,6 +304,10 @@ def main(argv=None):
                     help="the car instead of bev_midsize (on the other tyre files without its "
                          "rolling_radius_m, as bev_midsize)")
     a = ap.parse_args(argv)
+    if not 1 <= a.jobs <= 256:
+        # as dehb's --workers: 0 or fewer ran serially unasked, a huge count forks until the
+        # machine stalls
+        ap.error(f"--jobs: {a.jobs} is outside 1 .. 256 (worker processes)")
     vehicle = str(Path(a.vehicle).resolve()) if a.vehicle else None
     types = ("threshold", "slip") if a.abs == "both" else (a.abs,)
     if a.known_peak:

@@ -84,6 +84,7 @@ from dehb_io import (
     json_text,
     read_yaml,
     require_mapping,
+    shown,
 )
 
 MAX_RUNS = 10**6
@@ -327,6 +328,36 @@ def _run_chunk(items: Sequence[tuple[int, Any]], token: str, trace_dir: str | No
 # ---------------------------------------------------------------------- the engine
 
 
+#: local worker processes a command starts at most (``--workers``): one per core, and 256
+#: is far beyond any one machine this runs on; a larger count is a typo that would start
+#: processes until the machine stalls
+MAX_LOCAL_WORKERS = 256
+
+
+def check_scheduler_address(address: str, key: str = "--scheduler") -> str:
+    """``address`` if Dask can dial it (``tcp://HOST:PORT``, or another of distributed's
+    schemes), else one :class:`InputError` naming ``key``.  Only the form is checked (no
+    connection: an unreachable scheduler is reported when :func:`dask_client` dials it),
+    so a command calls this before it writes anything."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+    from distributed.comm.registry import get_backend
+
+    expected = "expected tcp://HOST:PORT"
+    try:
+        scheme, loc = parse_address(address)
+        get_backend(scheme)           # an unknown scheme (http://) raises ValueError
+        if scheme in ("tcp", "tls"):
+            host, port = parse_host_port(loc)
+            if not host:
+                raise ValueError("no host")
+            if not 1 <= int(port) <= 65535:
+                raise ValueError(f"port {port} is outside 1 .. 65535")
+    except (ValueError, TypeError) as exc:
+        raise InputError(None, key, f"{shown(address)} is not a scheduler address "
+                         f"({' '.join(str(exc).split())}); {expected}") from None
+    return address
+
+
 @contextmanager
 def dask_client(workers: int | None = None, scheduler: str | None = None):
     """A ``distributed.Client``: on the cluster at ``scheduler`` (``tcp://HOST:PORT``), or
@@ -335,6 +366,7 @@ def dask_client(workers: int | None = None, scheduler: str | None = None):
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
+        check_scheduler_address(scheduler)
         try:
             client = Client(scheduler, timeout=15)
         except (OSError, TimeoutError) as exc:

@@ -6,7 +6,8 @@ from pathlib import Path
 
 
 def add_arguments(p):
-    p.add_argument("--abs", dest="abs_type", default=None, metavar="TYPE",
+    p.add_argument("--abs", dest="abs_type", default=None, choices=("threshold", "slip"),
+                   metavar="TYPE",
                    help="ABS type for every run with ABS on (abs.type: threshold | slip); "
                         "default: each scenario's own")
     p.add_argument("--out", required=True, help="folder for report.md, catalogue.json, PNGs")
@@ -26,6 +27,15 @@ def add_arguments(p):
 def run(args) -> int:
     from scenarios.abs_catalogue import run_catalogue, write_report
 
+    from dehb_io import require_int_arg
+    from scenarios.sweep import MAX_LOCAL_WORKERS, check_scheduler_address
+
+    # the options are checked before anything is written (dehb sweep's bounds: 0 or a
+    # negative count ran as the default, 100000 started processes until the machine hung)
+    if args.workers is not None:
+        require_int_arg(args.workers, "--workers", 1, MAX_LOCAL_WORKERS, "worker processes")
+    if args.scheduler is not None:
+        check_scheduler_address(args.scheduler)
     out = Path(args.out)
     vehicle = None
     if args.vehicle is not None:

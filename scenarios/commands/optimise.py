@@ -200,6 +200,10 @@ def _run_closed_loop(args) -> int:
     require_int_arg(args.designs, "--designs", 1, MAX_DESIGNS)
     if args.workers is not None:
         require_int_arg(args.workers, "--workers", 1, 1024)
+    if args.scheduler is not None:
+        from scenarios.sweep import check_scheduler_address
+
+        check_scheduler_address(args.scheduler)   # before anything is written
     rep = run_codesign(load_corner_params(args.params), args.designs, args.seed, args.out,
                        workers=args.workers, scheduler=args.scheduler,
                        progress=not (args.quiet or args.json))

@@ -24,11 +24,18 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from scenarios.sweep import SweepInterrupted, load_spec, run_sweep
+    from scenarios.sweep import (
+        MAX_LOCAL_WORKERS,
+        SweepInterrupted,
+        check_scheduler_address,
+        load_spec,
+        run_sweep,
+    )
 
     if args.workers is not None:
-        # a worker per core; 256 is far beyond any one machine this runs on
-        require_int_arg(args.workers, "--workers", 1, 256, "worker processes")
+        require_int_arg(args.workers, "--workers", 1, MAX_LOCAL_WORKERS, "worker processes")
+    if args.scheduler is not None:
+        check_scheduler_address(args.scheduler)   # before anything is written
     plan = load_spec(args.spec)          # everything validated before a cluster starts
     try:
         res = run_sweep(plan, args.out, workers=args.workers, scheduler=args.scheduler,
