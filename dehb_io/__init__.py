@@ -45,7 +45,7 @@ from dehb_io.reading import (
     read_text,
     read_yaml,
 )
-from dehb_io.runfolder import run_folder, safe_folder_name
+from dehb_io.runfolder import check_run_folder, run_folder, safe_folder_name
 from dehb_io.writing import (
     atomic_savefig,
     atomic_write_bytes,
@@ -59,10 +59,10 @@ from dehb_io.writing import (
 __all__ = [
     "MAX_INPUT_BYTES", "MAX_SHOWN", "MAX_YAML_DEPTH", "MAX_YAML_NODES", "InputError",
     "NullBecause", "atomic_savefig", "atomic_write_bytes", "atomic_write_text",
-    "check_keys", "check_out_dir", "check_out_file", "ensure_out_dir", "json_safe",
-    "json_text", "new_file_mode", "read_json", "read_text", "read_yaml", "referenced",
-    "referenced_by", "require_int_arg", "require_mapping", "require_number", "run_folder",
-    "safe_folder_name", "shown",
+    "check_keys", "check_out_dir", "check_out_file", "check_run_folder", "ensure_out_dir",
+    "json_safe", "json_text", "new_file_mode", "read_json", "read_text", "read_yaml",
+    "referenced", "referenced_by", "require_int_arg", "require_mapping", "require_number",
+    "run_folder", "safe_folder_name", "shown",
 ]
 
 

@@ -21,6 +21,14 @@
 
 An exception (or Ctrl-C) inside the ``with`` deletes the temporary folder and leaves any
 older run untouched.
+
+6. ``keep(name)``, if given, says which entries of the older folder are not the tool's
+   (a user's ``notes.txt``): they are moved (renamed, not copied) into the new folder just
+   before the swap, so a rerun replaces only the tool's own outputs and deletes nothing
+   else; without ``keep`` the older folder is replaced whole.
+7. Something that is not a folder where the run folder goes (a user's plain file
+   ``out/NAME``) is an :class:`InputError`, and nothing is replaced (:func:`check_run_folder`
+   checks it without writing anything, for a command to call before it runs).
 """
 
 from __future__ import annotations
@@ -165,11 +173,48 @@ def _swap_into_place(tmp: Path, dest: Path, old: Path) -> None:
         os.rename(tmp, dest)
 
 
-@contextlib.contextmanager
-def run_folder(root, name: str, source=None, key: str = "name", out_key: str = "--out"):
-    """Build a run folder ``root/name`` whole (see the module docstring); yields the
-    temporary folder to write into."""
+def check_run_folder(root, name: str, source=None, key: str = "name") -> Path:
+    """``root/name`` if a run folder may go there (nothing there yet, or a folder), else
+    :class:`InputError` naming it; creates nothing."""
     name = safe_folder_name(name, source, key)
+    dest = Path(root) / name
+    if os.path.lexists(dest) and (dest.is_symlink() or not dest.is_dir()):
+        raise InputError(dest, None, "exists and is not a folder; the run folder goes here, "
+                         "so move it away or choose another --out (nothing was replaced)")
+    return dest
+
+
+def _carry_over(dest: Path, tmp: Path, keep) -> list[str]:
+    """Move the entries of the older folder ``dest`` that ``keep`` claims for the user into
+    the new folder ``tmp`` (which did not write one of that name); all or none."""
+    moved: list[str] = []
+    try:
+        for n in sorted(os.listdir(dest)):
+            if keep(n) and not os.path.lexists(tmp / n):
+                os.rename(dest / n, tmp / n)
+                moved.append(n)
+    except BaseException:
+        _move_back(moved, tmp, dest)
+        raise
+    return moved
+
+
+def _move_back(moved: list[str], tmp: Path, home: Path) -> None:
+    # the user's entries go back before the temporary folder is deleted: a failed swap
+    # must not take them with it
+    for n in moved:
+        with contextlib.suppress(OSError):
+            os.rename(tmp / n, home / n)
+
+
+@contextlib.contextmanager
+def run_folder(root, name: str, source=None, key: str = "name", out_key: str = "--out",
+               keep=None):
+    """Build a run folder ``root/name`` whole (see the module docstring); yields the
+    temporary folder to write into.  ``keep(entry_name) -> bool``: the older folder's
+    entries that are not the tool's, carried over into the new one (item 6)."""
+    name = safe_folder_name(name, source, key)
+    check_run_folder(root, name, source, key)
     root = ensure_out_dir(root, out_key)
     dest = root / name
     tag = f"{os.getpid()}-{secrets.token_hex(4)}"
@@ -184,7 +229,14 @@ def run_folder(root, name: str, source=None, key: str = "name", out_key: str = "
         yield tmp
         with _locked(root):
             old = root / f".{name}.old-{tag}"
-            _swap_into_place(tmp, dest, old)
+            check_run_folder(root, name, source, key)   # again: a file may have appeared
+            moved = (_carry_over(dest, tmp, keep) if keep is not None and dest.is_dir()
+                     else [])
+            try:
+                _swap_into_place(tmp, dest, old)
+            except BaseException:
+                _move_back(moved, tmp, dest if dest.is_dir() else old)
+                raise
             clean_leftovers(root, name)  # the older run, and any leftover since
     except BaseException:
         _remove(tmp)

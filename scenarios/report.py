@@ -189,6 +189,18 @@ def _fault_lines(summary) -> list[str]:
     return [*md, ""]
 
 
+#: the files :func:`write_run` writes into a run folder besides the plots; with any
+#: ``*.png`` (the plots' stems depend on the scenario: braking_split only with regen) these
+#: are the tool's own outputs, which a rerun replaces or, when it no longer writes them
+#: (``--no-plots``), removes; every other entry of the folder is the user's and is kept
+RUN_FILES = ("summary.json", "trace.csv", "report.md")
+
+
+def is_run_output(name: str) -> bool:
+    """True for a name :func:`write_run` writes (:data:`RUN_FILES` and ``*.png``)."""
+    return name in RUN_FILES or name.endswith(".png")
+
+
 def write_run(out: Path, res: Result, plots: bool = True, write_trace: bool = True) -> dict:
     """Write ``summary.json``, ``trace.csv``, ``report.md`` and the plots of ``res`` into
     ``out``; returns the summary (the object in ``summary.json``)."""
