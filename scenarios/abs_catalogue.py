@@ -196,17 +196,26 @@ def deep_merge(base: dict, over: dict) -> dict:
     return out
 
 
-def scenario_of(run: Run, scen_dir: str):
-    """Write the run's scenario file (the catalogue file with its overrides) into
-    ``scen_dir`` and load it (the file a user can rerun alone with ``dehb run``)."""
-    from scenarios.schema import load_scenario
-
+def scenario_text(run: Run) -> tuple[dict, str]:
+    """The run's scenario (the catalogue file with its overrides): its mapping and the
+    text of its file (the file a user can rerun alone with ``dehb run``)."""
     data = read_yaml(CATALOGUE_DIR / run.file)
     data = deep_merge(data, {"name": run.key, "outputs": {"plots": False}, **run.overrides})
+    return data, f"# {run.file} with {run.overrides}\n" + yaml.safe_dump(data, sort_keys=False)
+
+
+def scenario_of(run: Run, scen_dir: str, write: bool = True):
+    """The run's validated scenario as if read from ``scen_dir/KEY.yaml`` (errors name that
+    file, relative paths are resolved from there); with ``write`` the file is written
+    there, after the validation, so a bad override writes nothing."""
+    from scenarios.schema import scenario_from_dict
+
+    data, text = scenario_text(run)
     path = Path(scen_dir) / f"{run.key}.yaml"
-    atomic_write_text(path, f"# {run.file} with {run.overrides}\n"
-                      + yaml.safe_dump(data, sort_keys=False))
-    return load_scenario(path)
+    sc = scenario_from_dict(data, source=path)
+    if write:
+        atomic_write_text(path, text)
+    return sc
 
 
 def judged(res) -> dict:
@@ -227,15 +236,28 @@ def run_one(run: Run, scen_dir: str) -> dict:
     return judged(simulate(scenario_of(run, scen_dir)))
 
 
-def _run_all(runs, scen_dir, client):
-    """The runs on the sweep engine (``client``: a ``distributed.Client``), or one by one
-    in this process when ``client`` is None."""
+def _validated(runs, scen_dir) -> list:
+    """Every run's scenario validated (as ``scen_dir/KEY.yaml``), none written: the first
+    bad one is the error before any file is."""
+    return [(r, scenario_of(r, scen_dir, write=False)) for r in runs]
+
+
+def _write_scenarios(pairs, build_dir: Path) -> None:
+    for r, _sc in pairs:
+        atomic_write_text(build_dir / f"{r.key}.yaml", scenario_text(r)[1])
+
+
+def _run_all(pairs, client):
+    """The validated ``[(run, scenario), ...]`` on the sweep engine (``client``: a
+    ``distributed.Client``), or one by one in this process when ``client`` is None."""
     from dehb_io import InputError
+    from scenarios.closed_loop import simulate
     from scenarios.sweep import simulate_many
 
     if client is None:
-        return {r.key: run_one(r, scen_dir) for r in runs}
-    scs = [scenario_of(r, scen_dir) for r in runs]
+        return {r.key: judged(simulate(sc)) for r, sc in pairs}
+    runs = [r for r, _sc in pairs]
+    scs = [sc for _r, sc in pairs]
     rows = simulate_many(scs, client, extract=judged)
     for sc, row in zip(scs, rows, strict=True):
         if row["status"] != "ok":
@@ -302,18 +324,26 @@ def run_catalogue(out: Path, abs_type: str | None = None, workers: int | None = 
     absolute YAML path) replaces every catalogue file's own car (bev_midsize)."""
     from contextlib import nullcontext
 
+    from dehb_io import run_folder
     from scenarios.sweep import dask_client
 
     out = Path(out)
     scen_dir = out / "scenarios"
-    scen_dir.mkdir(parents=True, exist_ok=True)
     workers = workers or max(os.cpu_count() or 1, 1)
-    runs = on_vehicle(plan(abs_type, subset), vehicle)
+    # every scenario checked before a file is written or a cluster started
+    first = _validated(on_vehicle(plan(abs_type, subset), vehicle), scen_dir)
     # the sweep engine for both rounds: the Dask cluster at ``scheduler``, or a
     # LocalCluster of ``workers`` processes; one local worker runs in this process
     local = scheduler is None and workers <= 1
-    with nullcontext() if local else dask_client(workers, scheduler) as client:
-        res = _run_all(runs, str(scen_dir), client)
+    # out/scenarios is built aside and swapped in whole when every run has finished
+    # (dehb_io.run_folder): a failed or interrupted run leaves an earlier one's folder as
+    # it was, and a finished one holds exactly the runs of its report -- the *.yaml files
+    # of an earlier run (another subset, the k-test refinement of another car) are not
+    # the report's and go; any other file a user put there is carried over
+    with (nullcontext() if local else dask_client(workers, scheduler) as client,
+          run_folder(out, "scenarios", keep=lambda n: not n.endswith(".yaml")) as build):
+        _write_scenarios(first, build)
+        res = _run_all(first, client)
         if subset == "all":
             # k tests: refine between the last pressure that kept the wheels rolling and
             # the first that locked them
@@ -327,7 +357,9 @@ def run_catalogue(out: Path, abs_type: str | None = None, workers: int | None = 
                     if ok and bad:
                         more += _k_sweep_runs(axle, surf, np.linspace(max(ok), min(bad),
                                                                       K_REFINE + 2)[1:-1])
-            res.update(_run_all(on_vehicle(more, vehicle), str(scen_dir), client))
+            more = _validated(on_vehicle(more, vehicle), scen_dir)
+            _write_scenarios(more, build)
+            res.update(_run_all(more, client))
     rows = judge(res, subset)
     return rows, res
 
