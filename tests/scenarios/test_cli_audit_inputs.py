@@ -1,0 +1,208 @@
+"""Regressions of a black-box audit of the command line's input checks: each bad input is
+one line naming the flag or file and key, exit status 2, no traceback, and nothing already
+written is lost or half-written.  Every test fails before anything simulates long (at
+argument parsing, in validation) or uses the catalogue's fast subset."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from dehb_io import InputError
+from scenarios import cli
+
+NO_STOP = "driver: {p_demand_bar: 0}\nsim: {t_end_s: 1.0}\n"   # a second of coasting
+
+
+def _one_line(capsys, *needles) -> str:
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1, err
+    assert "Traceback" not in err
+    for n in needles:
+        assert n in err, err
+    return err
+
+
+def _files(d: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(d)): p.read_bytes() for p in sorted(d.rglob("*")) if p.is_file()}
+
+
+# ------------------------------------------------------------ 2: catalogue --abs, its folder
+
+def test_catalogue_abs_is_checked_at_argument_parsing(tmp_path, capsys):
+    out = tmp_path / "cat"
+    (out / "scenarios").mkdir(parents=True)
+    (out / "scenarios" / "sudden_low_40.yaml").write_text("an earlier run's\n")
+    before = _files(out)
+    with pytest.raises(SystemExit) as e:
+        cli.main(["catalogue", "--subset", "fast", "--out", str(out), "--workers", "1",
+                  "--no-plots", "--abs", "foo"])
+    assert e.value.code == 2
+    _one_line(capsys, "--abs", "foo", "threshold", "slip")
+    assert _files(out) == before
+
+
+def test_a_bad_generated_scenario_writes_no_scenario_file(tmp_path):
+    import scenarios.abs_catalogue as cat
+
+    out = tmp_path / "cat"
+    (out / "scenarios").mkdir(parents=True)
+    (out / "scenarios" / "sudden_low_40.yaml").write_text("an earlier run's\n")
+    before = _files(out)
+    with pytest.raises(InputError, match="abs.type"):
+        cat.run_catalogue(out, abs_type="foo", subset="fast", workers=1)
+    assert _files(out) == before
+    assert sorted(p.name for p in out.iterdir()) == ["scenarios"]    # no temporaries
+
+
+def test_a_finished_catalogue_holds_only_its_own_scenarios(tmp_path, capsys):
+    out = tmp_path / "cat"
+    (out / "scenarios").mkdir(parents=True)
+    (out / "scenarios" / "k_front_high__002.00bar.yaml").write_text("another subset's\n")
+    (out / "scenarios" / "notes.txt").write_text("mine\n")
+    assert cli.main(["catalogue", "--subset", "fast", "--out", str(out), "--workers", "1",
+                     "--no-plots"]) == 0
+    names = sorted(p.name for p in (out / "scenarios").iterdir())
+    assert names == ["notes.txt", "stop_dry_50.yaml", "stop_dry_50__locked.yaml",
+                     "sudden_low_40.yaml"]
+    assert (out / "scenarios" / "notes.txt").read_text() == "mine\n"
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]
+
+
+# ------------------------------------------------------------------ 3: --scheduler's form
+
+@pytest.mark.parametrize("address", ["notanaddress", "nope", "http://127.0.0.1:8786",
+                                     "tcp://127.0.0.1:99999"])
+def test_catalogue_malformed_scheduler_writes_nothing(tmp_path, capsys, address):
+    out = tmp_path / "X"
+    assert cli.main(["catalogue", "--subset", "fast", "--out", str(out),
+                     "--scheduler", address]) == 2
+    _one_line(capsys, "--scheduler", "not a scheduler address")
+    assert not out.exists()
+
+
+def test_optimise_closed_loop_malformed_scheduler(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert cli.main(["optimise", "--objective", "closed-loop", "--designs", "1",
+                     "--scheduler", "notanaddress", "--out", str(out)]) == 2
+    _one_line(capsys, "--scheduler", "notanaddress")
+    assert not out.exists()
+
+
+def test_sweep_malformed_scheduler(tmp_path, capsys):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("base: emergency_130\naxes: {initial_speed_kmh: [50, 80]}\n")
+    out = tmp_path / "s"
+    assert cli.main(["sweep", str(spec), "--out", str(out), "--scheduler", "nope"]) == 2
+    _one_line(capsys, "--scheduler", "nope")
+    assert not out.exists()
+
+
+# ------------------------------------------------------------------------ 4: --workers
+
+@pytest.mark.parametrize("n", ["0", "-1", "100000"])
+def test_catalogue_workers_are_range_checked(tmp_path, capsys, n):
+    out = tmp_path / "X"
+    assert cli.main(["catalogue", "--subset", "fast", "--out", str(out), "--workers", n]) == 2
+    _one_line(capsys, "--workers", "outside 1 .. 256")
+    assert not out.exists()
+
+
+# ------------------------------------------------------------------ 5: empty NSGA-II front
+
+def test_nsga2_empty_front_is_reported_not_a_crash(tmp_path, capsys):
+    out = tmp_path / "op3"
+    assert cli.main(["optimise", "--method", "nsga2", "--pop", "20", "--generations", "3",
+                     "--seed", "3", "--quiet", "--out", str(out)]) == 0
+    cap = capsys.readouterr()
+    assert "Traceback" not in cap.err
+    assert "no feasible design found" in cap.out
+    import json
+
+    rep = json.loads((out / "pareto.json").read_text())
+    assert rep["n_front"] == 0
+    header = (out / "pareto.csv").read_text().splitlines()
+    assert len(header) == 1 and "P_el_W" in header[0]
+
+
+# ------------------------------------------------------------ 6: name-valued sweep axes
+
+@pytest.mark.parametrize("axis, values, needle", [
+    ("actuator.design", "[optimised, warp]", "warp"),
+    ("vehicle", "[bev_midsize, nocar]", "nocar"),
+])
+def test_sweep_unknown_name_on_an_axis_is_the_specs_error(tmp_path, capsys, axis, values,
+                                                         needle):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(f"base: emergency_130\naxes:\n  {axis}: {values}\n")
+    out = tmp_path / "s"
+    assert cli.main(["sweep", str(spec), "--out", str(out), "--workers", "1"]) == 2
+    _one_line(capsys, str(spec), f"axes.{axis}", needle)
+    assert not out.exists()
+
+
+# ------------------------------------------------------------------- 7: run folders
+
+def test_a_plain_file_where_the_run_folder_goes_is_kept(tmp_path, capsys):
+    f = tmp_path / "small.yaml"
+    f.write_text(NO_STOP)
+    out = tmp_path / "o3"
+    out.mkdir()
+    (out / "small").write_text("x\n")
+    assert cli.main(["run", str(f), "--out", str(out), "--no-plots"]) == 2
+    _one_line(capsys, str(out / "small"), "not a folder")
+    assert (out / "small").read_text() == "x\n"
+    assert sorted(p.name for p in out.iterdir()) == ["small"]
+
+
+def test_a_rerun_keeps_the_users_files_and_replaces_the_tools(tmp_path):
+    f = tmp_path / "small.yaml"
+    f.write_text(NO_STOP)
+    out = tmp_path / "o3"
+    (out / "small").mkdir(parents=True)
+    (out / "small" / "notes.txt").write_text("mine\n")
+    (out / "small" / "speeds.png").write_bytes(b"an older run's plot")
+    (out / "small" / "summary.json").write_text("{}\n")
+    assert cli.main(["run", str(f), "--out", str(out), "--no-plots"]) == 0
+    names = sorted(p.name for p in (out / "small").iterdir())
+    assert names == ["notes.txt", "report.md", "summary.json", "trace.csv"]
+    assert (out / "small" / "notes.txt").read_text() == "mine\n"
+    assert (out / "small" / "summary.json").read_text() != "{}\n"
+    assert sorted(p.name for p in out.iterdir()) == ["small"]
+
+
+# --------------------------------------------------- 12: every file checked before any run
+
+@pytest.mark.parametrize("bad", ["tyre: {file: nosuch.tir}\n",
+                                 "actuator: {design: warp}\n"])
+def test_a_bad_second_scenario_runs_nothing(tmp_path, capsys, bad):
+    good, badf = tmp_path / "good.yaml", tmp_path / "bad.yaml"
+    good.write_text(NO_STOP)
+    badf.write_text(bad)
+    out = tmp_path / "outmix"
+    assert cli.main(["run", str(good), str(badf), "--out", str(out)]) == 2
+    _one_line(capsys, str(badf))
+    assert not out.exists()
+
+
+# ------------------------------------------------------------------------------ minor
+
+def test_sensitivity_unknown_base_names_base(tmp_path, capsys):
+    assert cli.main(["sensitivity", "--base", "warp", "--out", str(tmp_path / "s")]) == 2
+    err = _one_line(capsys, "--base", "warp")
+    assert "--design" not in err
+
+
+def test_de_honours_generations(monkeypatch, capsys):
+    import scenarios.commands.optimise as opt
+
+    seen = {}
+
+    def fake_de(params, seed, **kw):
+        seen.update(kw)
+        raise KeyboardInterrupt     # stop here: the call's arguments are the test
+
+    monkeypatch.setattr(opt, "run_de", fake_de)
+    assert cli.main(["optimise", "--method", "de", "--generations", "3"]) == 130
+    assert seen["maxiter"] == 3
