@@ -327,8 +327,11 @@ def _road(sc: Scenario) -> np.ndarray:
 _CODED_DECEL_G = 0.8
 
 
-def prepare(sc: Scenario) -> dict:
-    """Load and pack every parameter set the scenario names (the Python side of the loop)."""
+def named_sets(sc: Scenario) -> tuple:
+    """The parameter sets the scenario names and the schema cannot resolve alone (the
+    corner file, the designs by name or file, the vehicle, the tyre file and that the two
+    fit): ``(params, designs, vehicle, tyre)``, or the :class:`InputError` naming the key.
+    A sweep calls it on every name-valued axis value before anything runs."""
     src = sc.source
     with referenced(src, "actuator.params"):
         params = load_corner_params(CORNER_FILE if sc.corner_params == "default"
@@ -340,6 +343,13 @@ def prepare(sc: Scenario) -> dict:
         tp = _tyre(sc)
     with referenced(src, "vehicle"):
         check_vehicle_tyre(vp, tp, vehicle_path(sc.vehicle))
+    return params, designs, vp, tp
+
+
+def prepare(sc: Scenario) -> dict:
+    """Load and pack every parameter set the scenario names (the Python side of the loop)."""
+    src = sc.source
+    params, designs, vp, tp = named_sets(sc)
     # TNO scaling factors as scenario choices: friction decay with slip speed (LMUV over
     # the reference speed LONGVL) and the relaxation lengths (LSGKP, LSGAL, relative to
     # the file's); the tyre kernels apply them, open and closed loop alike

@@ -21,7 +21,7 @@ maps its coordinate onto ``[lo, hi]``, a list axis picks ``values[floor(u * len)
 String values that name files (``.yaml``, ``.yml``, ``.tir`` or a ``/``) are relative to the
 spec.  Everything is checked before anything runs -- the spec's shape (pydantic), the base
 scenario, every axis value (a range by its ends; a name or file value also by reading the
-parameter set it names: an unknown design, tyre or vehicle) and then every generated
+parameter set it names: an unknown design, vehicle or tyre file) and then every generated
 scenario through the scenario schema -- and the first problem is one :class:`~dehb_io.InputError` naming the
 file and the key (``sweep.yaml: axes.tyre.mu_scale: 1.7 is above the maximum 1.5``).
 
@@ -595,18 +595,19 @@ def load_spec(path: str | Path) -> SweepPlan:
         return d
 
     # every axis value alone on the base (a range by its two ends): the error names the axis.
-    # The schema checks a value's shape; a name or file (a design, tyre, vehicle, gains or
-    # ABS set) is only resolved when the run reads its parameter sets, so a string value is
-    # also prepared here (closed_loop.prepare, once per value, not per run): an unknown
-    # design is the spec's error, not a row "rejected by the run"
+    # The schema checks a value's shape; a name or file (a design, vehicle, tyre file) is
+    # only resolved when the run reads its parameter sets, so a string value is resolved
+    # here too (closed_loop.named_sets, once per value, not per run): an unknown design is
+    # the spec's error, not a row "rejected by the run".  What only the run can tell (a
+    # valid design with no PID gains, a run that diverges) stays a row's status.
     for name, ax in spec.axes.items():
         for v in (ax if isinstance(ax, list) else ax.range):
             try:
                 sc = _scenario_from_dict(make({name: v}), base_path)
                 if isinstance(v, str):
-                    from scenarios.closed_loop import prepare
+                    from scenarios.closed_loop import named_sets
 
-                    prepare(sc)
+                    named_sets(sc)
             except InputError as exc:
                 raise _axis_error(name, exc, src) from None
 

@@ -206,3 +206,4 @@ def test_de_honours_generations(monkeypatch, capsys):
     monkeypatch.setattr(opt, "run_de", fake_de)
     assert cli.main(["optimise", "--method", "de", "--generations", "3"]) == 130
     assert seen["maxiter"] == 3
+
