@@ -22,8 +22,9 @@ String values that name files (``.yaml``, ``.yml``, ``.tir`` or a ``/``) are rel
 spec.  Everything is checked before anything runs -- the spec's shape (pydantic), the base
 scenario, every axis value (a range by its ends; a name or file value also by reading the
 parameter set it names: an unknown design, vehicle or tyre file) and then every generated
-scenario through the scenario schema -- and the first problem is one :class:`~dehb_io.InputError` naming the
-file and the key (``sweep.yaml: axes.tyre.mu_scale: 1.7 is above the maximum 1.5``).
+scenario through the scenario schema -- and the first problem is one
+:class:`~dehb_io.InputError` naming the file and the key
+(``sweep.yaml: axes.tyre.mu_scale: 1.7 is above the maximum 1.5``).
 
 The engine (:func:`simulate_many`, :func:`run_sweep`) sends chunks of validated scenarios
 to Dask workers (a ``LocalCluster`` of one single-threaded worker process per core by

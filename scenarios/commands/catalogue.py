@@ -25,9 +25,8 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from scenarios.abs_catalogue import run_catalogue, write_report
-
     from dehb_io import require_int_arg
+    from scenarios.abs_catalogue import run_catalogue, write_report
     from scenarios.sweep import MAX_LOCAL_WORKERS, check_scheduler_address
 
     # the options are checked before anything is written (dehb sweep's bounds: 0 or a
