@@ -324,11 +324,11 @@ def run_catalogue(out: Path, abs_type: str | None = None, workers: int | None = 
     absolute YAML path) replaces every catalogue file's own car (bev_midsize)."""
     from contextlib import nullcontext
 
-    from dehb_io import run_folder
+    from dehb_io import check_run_folder, run_folder
     from scenarios.sweep import dask_client
 
     out = Path(out)
-    scen_dir = out / "scenarios"
+    scen_dir = check_run_folder(out, "scenarios")   # not a user's plain file: before any run
     workers = workers or max(os.cpu_count() or 1, 1)
     # every scenario checked before a file is written or a cluster started
     first = _validated(on_vehicle(plan(abs_type, subset), vehicle), scen_dir)

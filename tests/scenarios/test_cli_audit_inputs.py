@@ -207,3 +207,14 @@ def test_de_honours_generations(monkeypatch, capsys):
     assert cli.main(["optimise", "--method", "de", "--generations", "3"]) == 130
     assert seen["maxiter"] == 3
 
+
+
+def test_catalogue_refuses_a_plain_file_where_its_scenario_folder_goes(tmp_path, capsys):
+    out = tmp_path / "cat"
+    out.mkdir()
+    (out / "scenarios").write_text("mine\n")
+    assert cli.main(["catalogue", "--subset", "fast", "--out", str(out), "--workers", "1",
+                     "--no-plots"]) == 2
+    _one_line(capsys, str(out / "scenarios"), "not a folder")
+    assert (out / "scenarios").read_text() == "mine\n"
+    assert sorted(p.name for p in out.iterdir()) == ["scenarios"]
