@@ -20,9 +20,11 @@ draw ``n`` points of the unit cube with :mod:`scipy.stats.qmc` and ``seed``: a r
 maps its coordinate onto ``[lo, hi]``, a list axis picks ``values[floor(u * len)]``.
 String values that name files (``.yaml``, ``.yml``, ``.tir`` or a ``/``) are relative to the
 spec.  Everything is checked before anything runs -- the spec's shape (pydantic), the base
-scenario, every axis value (a range by its ends) and then every generated scenario through
-the scenario schema -- and the first problem is one :class:`~dehb_io.InputError` naming the
-file and the key (``sweep.yaml: axes.tyre.mu_scale: 1.7 is above the maximum 1.5``).
+scenario, every axis value (a range by its ends; a name or file value also by reading the
+parameter set it names: an unknown design, vehicle or tyre file) and then every generated
+scenario through the scenario schema -- and the first problem is one
+:class:`~dehb_io.InputError` naming the file and the key
+(``sweep.yaml: axes.tyre.mu_scale: 1.7 is above the maximum 1.5``).
 
 The engine (:func:`simulate_many`, :func:`run_sweep`) sends chunks of validated scenarios
 to Dask workers (a ``LocalCluster`` of one single-threaded worker process per core by
@@ -84,6 +86,7 @@ from dehb_io import (
     json_text,
     read_yaml,
     require_mapping,
+    shown,
 )
 
 MAX_RUNS = 10**6
@@ -329,6 +332,36 @@ def _run_chunk(items: Sequence[tuple[int, Any]], token: str, trace_dir: str | No
 # ---------------------------------------------------------------------- the engine
 
 
+#: local worker processes a command starts at most (``--workers``): one per core, and 256
+#: is far beyond any one machine this runs on; a larger count is a typo that would start
+#: processes until the machine stalls
+MAX_LOCAL_WORKERS = 256
+
+
+def check_scheduler_address(address: str, key: str = "--scheduler") -> str:
+    """``address`` if Dask can dial it (``tcp://HOST:PORT``, or another of distributed's
+    schemes), else one :class:`InputError` naming ``key``.  Only the form is checked (no
+    connection: an unreachable scheduler is reported when :func:`dask_client` dials it),
+    so a command calls this before it writes anything."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+    from distributed.comm.registry import get_backend
+
+    expected = "expected tcp://HOST:PORT"
+    try:
+        scheme, loc = parse_address(address)
+        get_backend(scheme)           # an unknown scheme (http://) raises ValueError
+        if scheme in ("tcp", "tls"):
+            host, port = parse_host_port(loc)
+            if not host:
+                raise ValueError("no host")
+            if not 1 <= int(port) <= 65535:
+                raise ValueError(f"port {port} is outside 1 .. 65535")
+    except (ValueError, TypeError) as exc:
+        raise InputError(None, key, f"{shown(address)} is not a scheduler address "
+                         f"({' '.join(str(exc).split())}); {expected}") from None
+    return address
+
+
 @contextmanager
 def dask_client(workers: int | None = None, scheduler: str | None = None):
     """A ``distributed.Client``: on the cluster at ``scheduler`` (``tcp://HOST:PORT``), or
@@ -337,6 +370,7 @@ def dask_client(workers: int | None = None, scheduler: str | None = None):
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
+        check_scheduler_address(scheduler)
         try:
             client = Client(scheduler, timeout=15)
         except (OSError, TimeoutError) as exc:
@@ -563,11 +597,20 @@ def load_spec(path: str | Path) -> SweepPlan:
             _set_path(d, a, _resolve_value(v, src.parent), src)
         return d
 
-    # every axis value alone on the base (a range by its two ends): the error names the axis
+    # every axis value alone on the base (a range by its two ends): the error names the axis.
+    # The schema checks a value's shape; a name or file (a design, vehicle, tyre file) is
+    # only resolved when the run reads its parameter sets, so a string value is resolved
+    # here too (closed_loop.named_sets, once per value, not per run): an unknown design is
+    # the spec's error, not a row "rejected by the run".  What only the run can tell (a
+    # valid design with no PID gains, a run that diverges) stays a row's status.
     for name, ax in spec.axes.items():
         for v in (ax if isinstance(ax, list) else ax.range):
             try:
-                _scenario_from_dict(make({name: v}), base_path)
+                sc = _scenario_from_dict(make({name: v}), base_path)
+                if isinstance(v, str):
+                    from scenarios.closed_loop import named_sets
+
+                    named_sets(sc)
             except InputError as exc:
                 raise _axis_error(name, exc, src) from None
 
