@@ -278,7 +278,7 @@ SP_LEAD_MAX = 78         # ... with a command at most this x the target
 SP_RELEASE_DECEL = 79    # m/s^2: a wheel past its target decelerating beyond this releases (0: off)
 SP_RATE_LEAD = 80        # s: a wheel diving past its command is regulated this far ahead
 SP_FLOOR_DUMP = 81       # 1: the floor asked of a corner that holds more dumps outright
-SP_CLIMB_PRED = 82       # 1/s: the climb before any peak, on the slip x reference / pressure (0: off)
+SP_CLIMB_PRED = 82       # 1/s: climb before any peak, on the slip x reference / pressure
 N_SLIP_PARAMS = 83
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {

@@ -315,17 +315,19 @@ def test_the_predicted_first_climb_stops_a_dry_30_kmh_car_shorter_than_locked_wh
     # catalogue's own scenario: 5.646 m without the prediction against 5.583 m locked; with
     # it 5.561 m (2026-12-25).  The locked twin as the catalogue runs it (rear_share 1: all
     # four wheels locked).  No wheel locks under the ABS
+    from dehb_io import read_yaml
     from scenarios.abs_catalogue import deep_merge
     from scenarios.schema import scenario_from_dict
-    from dehb_io import read_yaml
     path = Path(__file__).resolve().parents[2] / "scenarios" / "catalogue" / "stop_dry_30.yaml"
     base = read_yaml(path)
     off = tmp_path / "no_prediction.yaml"
     text = sa.SLIP_ABS_FILE.read_text()
-    off.write_text(text.replace("climb_predicted_rate_per_s: 7.5", "climb_predicted_rate_per_s: 0.0"))
+    off.write_text(text.replace("climb_predicted_rate_per_s: 7.5",
+                                "climb_predicted_rate_per_s: 0.0"))
     assert "climb_predicted_rate_per_s: 0.0" in off.read_text()
     runs = {}
-    for name, over in (("locked", {"abs": {"enabled": False}, "driver": {"rear_share": 1.0}}), ("slip", {"abs": {"type": "slip"}}),
+    for name, over in (("locked", {"abs": {"enabled": False}, "driver": {"rear_share": 1.0}}),
+                       ("slip", {"abs": {"type": "slip"}}),
                        ("off", {"abs": {"type": "slip", "params": str(off)}})):
         sc = scenario_from_dict(deep_merge(base, over), path)
         runs[name] = simulate(sc)

@@ -11,17 +11,9 @@ import pytest
 
 from dehb_io import InputError
 from scenarios import cli
+from tests.scenarios.cli_checks import one_line as _one_line
 
 NO_STOP = "driver: {p_demand_bar: 0}\nsim: {t_end_s: 1.0}\n"   # a second of coasting
-
-
-def _one_line(capsys, *needles) -> str:
-    err = capsys.readouterr().err
-    assert len(err.strip().splitlines()) == 1, err
-    assert "Traceback" not in err
-    for n in needles:
-        assert n in err, err
-    return err
 
 
 def _files(d: Path) -> dict[str, bytes]:
@@ -206,7 +198,6 @@ def test_de_honours_generations(monkeypatch, capsys):
     monkeypatch.setattr(opt, "run_de", fake_de)
     assert cli.main(["optimise", "--method", "de", "--generations", "3"]) == 130
     assert seen["maxiter"] == 3
-
 
 
 def test_catalogue_refuses_a_plain_file_where_its_scenario_folder_goes(tmp_path, capsys):

@@ -9,17 +9,9 @@ import pytest
 
 from scenarios import cli
 from scenarios.schema import SCENARIO_DIR
+from tests.scenarios.cli_checks import one_line as _one_line
 
 BASE = (SCENARIO_DIR / "emergency_130.yaml").read_text()
-
-
-def _one_line(capsys, *needles):
-    err = capsys.readouterr().err
-    assert len(err.strip().splitlines()) == 1, err
-    assert "Traceback" not in err
-    for n in needles:
-        assert n in err, err
-    return err
 
 
 def test_out_naming_an_existing_file_is_one_line(tmp_path, capsys):
