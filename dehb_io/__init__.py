@@ -68,7 +68,8 @@ __all__ = [
 
 def require_mapping(obj: Any, source, key: str | None = None) -> Mapping:
     if not isinstance(obj, Mapping):
-        raise InputError(source, key, f"expected a mapping, got {type(obj).__name__}")
+        got = "nothing (empty)" if obj is None else type(obj).__name__
+        raise InputError(source, key, f"expected a mapping, got {got}")
     return obj
 
 

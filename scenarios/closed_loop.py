@@ -411,10 +411,10 @@ def prepare(sc: Scenario) -> dict:
             "driver": driver, "supervisor": supervisor, "thp": thp}
 
 
-def _every(period: float, dt: float, what: str, sc: Scenario) -> int:
+def _every(period: float, dt: float, what: str, sc: Scenario, key: str = "sim.dt_s") -> int:
     n = int(round(period / dt))
     if n < 1 or abs(n * dt - period) > 1e-9 * max(period, 1.0):
-        raise InputError(sc.source, "sim.dt_s",
+        raise InputError(sc.source, key,
                          f"{what} ({period:g} s) must be a whole number of steps of {dt:g} s")
     return n
 
@@ -502,7 +502,7 @@ def simulate(sc: Scenario, rest_hold: float = 0.2, v_rest: float = 0.01,
     slip = sc.abs_type == "slip"
     ecu_every = _every(float(ap[sa.SP_CYCLE_TIME if slip else ab.AP_CYCLE_TIME]), dt,
                        "the ABS cycle", sc)
-    out_every = _every(sc.output_dt, dt, "sim.output_dt_s", sc)
+    out_every = _every(sc.output_dt, dt, "sim.output_dt_s", sc, "sim.output_dt_s")
     n_steps = int(round(sc.t_end / dt))
     xv = ch.initial_state(pv, sc.v0)
     L = float(pv[ch.P_L])

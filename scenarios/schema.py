@@ -304,6 +304,9 @@ class ScenarioFile(_Section):
                 raise _fail(f"faults[{i}].corner", f"a second fault at {f.corner} "
                             "(one per corner)")
             seen.add(f.corner)
+            if f.t_s is not None and f.t_s >= self.sim.t_end_s:
+                raise _fail(f"faults[{i}].t_s", f"{f.t_s:g} s: the fault starts after the "
+                            f"end of the run (sim.t_end_s {self.sim.t_end_s:g} s)")
         # what the tyre meets is the segment's mu times mu_scale: ice ~0.05 to a dry race
         # surface ~1.5; below 0.05 no stop fits in sim.t_end_s's ceiling
         for i, seg in enumerate(self.road.segments):

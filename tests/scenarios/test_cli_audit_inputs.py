@@ -209,3 +209,26 @@ def test_catalogue_refuses_a_plain_file_where_its_scenario_folder_goes(tmp_path,
     _one_line(capsys, str(out / "scenarios"), "not a folder")
     assert (out / "scenarios").read_text() == "mine\n"
     assert sorted(p.name for p in out.iterdir()) == ["scenarios"]
+
+
+@pytest.mark.parametrize("text, key, needle", [
+    # a trace spacing that is no whole number of steps is the spacing's fault, not dt_s's
+    ("base: emergency_130\nsim: {output_dt_s: 0.00025, dt_s: 0.0001}\n", "sim.output_dt_s",
+     "whole number of steps"),
+    # a fault whose onset lies after the run's end would never fire (as a brake demand
+    # after the end, which is refused too)
+    ("base: emergency_130\nfaults: [{corner: FL, kind: motor_open, t_s: 100}]\n",
+     "faults[0].t_s", "after the end"),
+    # an empty file says so, not 'got NoneType'
+    ("", None, "got nothing (empty)"),
+])
+def test_messages_name_the_key_at_fault(tmp_path, capsys, text, key, needle):
+    f = tmp_path / "s.yaml"
+    f.write_text(text)
+    out = tmp_path / "out"
+    assert cli.main(["run", str(f), "--out", str(out), "--no-plots"]) == 2
+    err = _one_line(capsys, "s.yaml", needle)
+    assert "NoneType" not in err
+    if key is not None:
+        assert f": {key}: " in err
+    assert not (out / "s").exists()
