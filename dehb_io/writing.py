@@ -32,9 +32,16 @@ def _first_existing(p: Path) -> Path:
     return q
 
 
+def _not_empty(path, key: str) -> None:
+    if not str(os.fspath(path)).strip():
+        raise InputError(key, None, "is empty: name an output folder (. for this one)")
+
+
 def check_out_dir(path: str | os.PathLike, key: str = "--out") -> Path:
     """Raise :class:`InputError` unless ``path`` is, or can be created as, a writable
-    folder; creates nothing (so that a run refused later leaves no trace)."""
+    folder; creates nothing (so that a run refused later leaves no trace).  An empty
+    name is refused: ``Path("")`` is the current folder, which the user did not name."""
+    _not_empty(path, key)
     p = Path(path)
     if os.path.lexists(p):
         if not p.is_dir():
@@ -64,7 +71,9 @@ def check_out_file(path: str | os.PathLike, key: str) -> Path:
 
 def ensure_out_dir(path: str | os.PathLike, key: str = "--out") -> Path:
     """Create the output folder ``path`` (and parents), or raise one :class:`InputError`
-    line: it names an existing file, a parent is not a folder, or it cannot be written."""
+    line: it names an existing file, a parent is not a folder, or it cannot be written
+    (or it is empty: see :func:`check_out_dir`)."""
+    _not_empty(path, key)
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise InputError(p, key, "exists and is not a folder")

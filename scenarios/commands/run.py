@@ -24,7 +24,8 @@ from scenarios.schema import default_scenario_path, load_scenario
 def add_arguments(p):
     p.add_argument("scenarios", nargs="*", metavar="SCENARIO.yaml",
                    help="scenario files or shipped names (dehb list; default: emergency_130)")
-    p.add_argument("--out", default="out", help="output folder; one subfolder per scenario")
+    p.add_argument("--out", default="out",
+                   help="output folder, one subfolder per scenario (default: ./out)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--json", action="store_true", help="print the summaries as JSON lines")
 

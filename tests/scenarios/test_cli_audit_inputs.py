@@ -232,3 +232,12 @@ def test_messages_name_the_key_at_fault(tmp_path, capsys, text, key, needle):
     if key is not None:
         assert f": {key}: " in err
     assert not (out / "s").exists()
+
+
+@pytest.mark.parametrize("argv", [["run"], ["size"]])
+def test_an_empty_out_is_refused_not_taken_as_the_current_folder(tmp_path, capsys,
+                                                                 monkeypatch, argv):
+    monkeypatch.chdir(tmp_path)
+    assert cli.main([*argv, "--out", ""]) == 2
+    _one_line(capsys, "--out", "is empty")
+    assert list(tmp_path.iterdir()) == []
