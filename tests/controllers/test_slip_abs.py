@@ -772,15 +772,17 @@ def test_leading_the_relaxed_slip_shortens_a_stop_on_the_tyres_own_relaxation(tm
     # the Sedan file's own relaxation length (1.16 m at the front at rest), dry, 40 km/h:
     # the force followed the regulated slip at v / sigma ~ 8 /s, and the wheels used 0.866
     # of the ideal; led to the target at half the loop's bandwidth, 0.932 (on the car
-    # without its residual carcass damper; with it 0.951 and 0.968)
+    # without its residual carcass damper).  With it, and since 2026-12-25 the predicted
+    # first climb: 0.946 led, 0.920 not (before the predicted climb 0.968 and 0.951: on this
+    # tyre the faster first climb costs 0.01-0.02 at 36-44 km/h, README)
     off = _variant(tmp_path, "no_lead", relaxed_slip_lead_fraction=0.0)
-    for vehicle, on_min, off_max in ((undamped_car(), 0.90, 0.90), (None, 0.95, 0.96)):
+    for vehicle, on_min, gain in ((undamped_car(), 0.90, 0.03), (None, 0.94, 0.015)):
         sc = _scenario(40, 1.0, relaxation_scale=1.0)
         if vehicle is not None:
             sc = dataclasses.replace(sc, vehicle=vehicle)
         u_on, _ = _utilisation(sc)
         u_off, _ = _utilisation(dataclasses.replace(sc, abs_params=off))
-        assert u_on >= on_min and u_off < off_max       # measured 0.932 and 0.866
+        assert u_on >= on_min and u_on >= u_off + gain
 
 
 def test_free_rolling_rule_ignores_a_locked_wheel():
