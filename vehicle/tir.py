@@ -466,8 +466,9 @@ def _format_note(meta: dict[str, tuple[str, str]], src) -> tuple[str, str] | Non
                 fittyp = float(text)
             except ValueError:
                 fittyp = None
+            # inf and nan have no int(): not a version either
             family = TIR_FITTYP.get(int(fittyp)) if fittyp is not None and \
-                fittyp == int(fittyp) else None
+                math.isfinite(fittyp) and fittyp == int(fittyp) else None
             if family is None:
                 raise InputError(src, key, f"{shown(text)} is not a Magic Formula version "
                                  "dehb reads (5, 6, 52: MF 5.x; 61, 62: MF 6.x)")

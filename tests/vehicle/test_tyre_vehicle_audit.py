@@ -129,7 +129,10 @@ def test_no_format_is_read_as_pac2002_with_a_note(tmp_path, capsys):
 
 @pytest.mark.parametrize("fmt, key", [("'BOGUS'", "PROPERTY_FILE_FORMAT"),
                                       ("'PAC94'", "PROPERTY_FILE_FORMAT"),
-                                      ("'MF-TYRE'\nFITTYP = 7", "FITTYP")])
+                                      ("'MF-TYRE'\nFITTYP = 7", "FITTYP"),
+                                      # no int() of inf or nan: still one line, not a crash
+                                      ("'MF-TYRE'\nFITTYP = inf", "FITTYP"),
+                                      ("'MF-TYRE'\nFITTYP = nan", "FITTYP")])
 def test_an_unknown_format_is_refused_naming_the_key(tmp_path, capsys, fmt, key):
     f = _tir(tmp_path, fmt)
     with pytest.raises(InputError) as exc:
