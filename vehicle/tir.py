@@ -400,7 +400,8 @@ def read_tir(path) -> TyreParams:
         try:
             v = _parse_value(raw[key])
         except ValueError:
-            raise InputError(p, key, f"not a number: {shown(raw[key].split('$')[0])}") from None
+            text = raw[key].split("$")[0].strip()      # the value, without its comment
+            raise InputError(p, key, f"not a number: {shown(text)}") from None
         if not isinstance(v, float) or not math.isfinite(v):
             raise InputError(p, key, f"expected a finite number, got {shown(v)}")
         coeffs[key] = v

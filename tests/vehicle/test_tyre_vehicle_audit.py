@@ -153,3 +153,12 @@ def test_the_bench_lkx_variant_still_loads(tmp_path, capsys):
     f = tmp_path / "lkx.tir"
     f.write_text(SEDAN_TEXT.replace(line, "LKX = 1.8"))
     assert read_tir(f).coeffs["LKX"] == 1.8 and capsys.readouterr().err == ""
+
+
+def test_a_word_for_a_number_is_quoted_without_its_padding(tmp_path):
+    # 'PCX1 = abc      $comment': the message quotes abc, not the blanks before the comment
+    f = tmp_path / "t.tir"
+    f.write_text(re.sub(r"\nPCX1\s*=\s*[^$\n]*", "\nPCX1 = abc        ", SEDAN_TEXT, count=1))
+    with pytest.raises(InputError) as exc:
+        read_tir(str(f))
+    assert exc.value.key == "PCX1" and exc.value.message == "not a number: 'abc'"
