@@ -12,7 +12,9 @@ A scenario may start from another: ``base: other.yaml`` (relative to the file, o
 name of a shipped scenario) loads that file first and deep-merges this one over it
 (mappings key by key, everything else replaced), so a twin is a few lines.  ``name`` and
 ``description`` belong to each file and are not inherited; file references in a base are
-relative to the base.  A cycle of bases is an error.
+relative to the base.  A cycle of bases is an error.  A value a file takes from a base that
+is out of range (or an unknown key there) is reported against that base, with the file whose
+``base`` names it.
 
 :func:`load_scenario` (a file) and :func:`scenario_from_dict` (a dict, e.g. built in
 Python) return a :class:`Scenario`: SI units, parameter-set references resolved to names
@@ -38,7 +40,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from dehb_io import InputError, read_yaml, require_mapping, shown
+from dehb_io import InputError, read_yaml, referenced_by, require_mapping, shown
 from vehicle.chassis import DT_MAX
 from vehicle.parameters import resolve_tyre
 
@@ -647,12 +649,51 @@ def scenario_from_dict(data, source: str | Path = "<dict>") -> Scenario:
     return _validate(data, src, folder, src.stem or str(source), ())
 
 
+def _sets(data, loc) -> bool:
+    """Whether the scenario mapping ``data`` itself gives the value at pydantic's ``loc``
+    (a list is given whole: a file that gives ``road.segments`` gives every segment)."""
+    cur = data
+    for part in loc:
+        if isinstance(cur, list):
+            return True
+        if isinstance(part, int) or str(part).startswith("*") or not isinstance(cur, dict):
+            return True
+        if part not in cur:
+            return False
+        cur = cur[part]
+    return True
+
+
+def _origin(data, src, folder: Path, loc):
+    """The base in the chain of ``src``'s bases that gives the value at ``loc``, with the
+    file whose ``base`` names it: ``None`` when ``src`` gives it itself (or has no base)."""
+    if not isinstance(data, dict) or _sets(data, loc) or data.get("base") is None:
+        return None
+    try:
+        path = _base_path(data["base"], folder, src)
+        deeper = _origin(read_yaml(path), path, path.parent, loc)
+    except InputError:           # the bases were read once already; be safe anyway
+        return None
+    return (path, src) if deeper is None else deeper
+
+
 def _validate(data, src, folder: Path, default_name: str, chain) -> Scenario:
     merged = _with_bases(data, src, folder, chain)
     try:
         f = ScenarioFile.model_validate(merged)
     except ValidationError as exc:
-        raise _input_error(src, exc) from None
+        err = _input_error(src, exc)
+        # a value the file takes from a base (or a base's base) is the base's error: name
+        # it, with the file that pointed to it.  Only a value one file gives: a cross-field
+        # error (dehb's own checks) or a missing key stays the merged scenario's, the file
+        # the user asked for
+        e = exc.errors(include_url=False)[0]
+        if e["type"] not in ("dehb", "missing"):
+            origin = _origin(data, src, folder, tuple(e["loc"]))
+            if origin is not None:
+                base, by = origin
+                err = referenced_by(InputError(base, err.key, err.message), by, "base")
+        raise err from None
     return _to_scenario(f, src, folder, default_name)
 
 

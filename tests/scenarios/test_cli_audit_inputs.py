@@ -241,3 +241,25 @@ def test_an_empty_out_is_refused_not_taken_as_the_current_folder(tmp_path, capsy
     assert cli.main([*argv, "--out", ""]) == 2
     _one_line(capsys, "--out", "is empty")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_value_a_file_takes_from_its_base_is_the_bases_error(tmp_path, capsys):
+    # the base's road is out of range: the base is named, with the file whose base: names
+    # it (through a chain of two); a value the child gives itself stays the child's
+    (tmp_path / "b.yaml").write_text(
+        "base: emergency_130\nroad:\n  segments:\n    - {x_from_m: 0, mu_left: 1.0, "
+        "mu_right: 1.0}\n    - {x_from_m: 50, mu_left: 7.0, mu_right: 1.0}\n")
+    (tmp_path / "c.yaml").write_text("base: b.yaml\ninitial_speed_kmh: 100\n")
+    (tmp_path / "d.yaml").write_text("base: c.yaml\nabs: {enabled: false}\n")
+    (tmp_path / "e.yaml").write_text(
+        "base: b.yaml\nroad: {segments: [{x_from_m: 0, mu_left: 9.0, mu_right: 1.0}]}\n")
+    out = tmp_path / "out"
+    for child, pointer in (("c", "c.yaml"), ("d", "c.yaml")):
+        assert cli.main(["run", str(tmp_path / f"{child}.yaml"), "--out", str(out)]) == 2
+        err = _one_line(capsys, "b.yaml: road.segments[1].mu_left: 7.0 is above the maximum",
+                        f"(referenced by {tmp_path / pointer}: base)")
+        assert f"{child}.yaml: road" not in err
+    assert cli.main(["run", str(tmp_path / "e.yaml"), "--out", str(out)]) == 2
+    err = _one_line(capsys, "e.yaml: road.segments[0].mu_left: 9.0")
+    assert "referenced by" not in err
+    assert not out.exists()
