@@ -339,6 +339,29 @@ def test_the_predicted_first_climb_stops_a_dry_30_kmh_car_shorter_than_locked_wh
                                             15 / 3.6) == 0.0
 
 
+def test_regulating_down_to_walking_pace_keeps_an_icy_stops_last_metres_on_the_peak(
+        tmp_path):
+    # below switch_off_speed_m_per_s the driver's demand passes and the wheels lock: on ice
+    # the locked tyre slides well below its peak, and from 16 km/h the MFDD window reaches
+    # down to 1.6 km/h.  At 1.0 m/s (shipped) against 1.5 m/s: 0.951 against 0.891 (Sedan
+    # file, 2026-12-25); on dry the locked tyre at walking pace gives nearly the peak, so
+    # there the two are within 0.02 (0.819 against 0.829).  The first application's lock
+    # on ice (0.10 s) is the same either way, inside R13-H's 0.15 s
+    sp = sa.load_slip_abs_params()
+    assert sp[sa.SP_V_OFF] == pytest.approx(1.0)
+    old = _variant(tmp_path, "switch_off_1p5", switch_off_speed_m_per_s=1.5)
+    u_on, res = _utilisation(_scenario(16, 0.1))
+    u_off, _ = _utilisation(dataclasses.replace(_scenario(16, 0.1), abs_params=old))
+    assert u_on >= u_off + 0.03
+    tr = res.trace
+    for c in CORNERS:
+        assert metrics.wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"],
+                                            15 / 3.6) <= 0.15
+    u_dry, _ = _utilisation(_scenario(16, 1.0))
+    u_dry_old, _ = _utilisation(dataclasses.replace(_scenario(16, 1.0), abs_params=old))
+    assert abs(u_dry - u_dry_old) < 0.02
+
+
 def test_carcass_ringing_does_not_end_the_first_climb_of_a_15_kmh_stop(tmp_path,
                                                                       undamped_car):
     # from 15 km/h the wheel rings on the tyre carcass at ~28 Hz after the pads touch, by
