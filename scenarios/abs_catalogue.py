@@ -201,25 +201,23 @@ def deep_merge(base: dict, over: dict) -> dict:
     return out
 
 
-def scenario_text(run: Run) -> tuple[dict, str]:
-    """The run's scenario (the catalogue file with its overrides): its mapping and the
-    text of its file (the file a user can rerun alone with ``dehb run``)."""
-    data = read_yaml(CATALOGUE_DIR / run.file)
-    data = deep_merge(data, {"name": run.key, "outputs": {"plots": False}, **run.overrides})
-    return data, f"# {run.file} with {run.overrides}\n" + yaml.safe_dump(data, sort_keys=False)
-
-
-def scenario_of(run: Run, scen_dir: str, write: bool = True):
-    """The run's validated scenario as if read from ``scen_dir/KEY.yaml`` (errors name that
-    file, relative paths are resolved from there); with ``write`` the file is written
-    there, after the validation, so a bad override writes nothing."""
+def _scenario_file(run: Run, scen_dir) -> tuple:
+    """The run's validated scenario (the catalogue file with its overrides) as if read from
+    ``scen_dir/KEY.yaml`` (errors name that file, relative paths are resolved from there),
+    and the text of that file (the file a user can rerun alone with ``dehb run``)."""
     from scenarios.schema import scenario_from_dict
 
-    data, text = scenario_text(run)
-    path = Path(scen_dir) / f"{run.key}.yaml"
-    sc = scenario_from_dict(data, source=path)
-    if write:
-        atomic_write_text(path, text)
+    data = read_yaml(CATALOGUE_DIR / run.file)
+    data = deep_merge(data, {"name": run.key, "outputs": {"plots": False}, **run.overrides})
+    sc = scenario_from_dict(data, source=Path(scen_dir) / f"{run.key}.yaml")
+    return sc, f"# {run.file} with {run.overrides}\n" + yaml.safe_dump(data, sort_keys=False)
+
+
+def scenario_of(run: Run, scen_dir: str):
+    """The run's validated scenario, its file written into ``scen_dir`` after the
+    validation (a bad override writes nothing)."""
+    sc, text = _scenario_file(run, scen_dir)
+    atomic_write_text(Path(scen_dir) / f"{run.key}.yaml", text)
     return sc
 
 
@@ -242,27 +240,27 @@ def run_one(run: Run, scen_dir: str) -> dict:
 
 
 def _validated(runs, scen_dir) -> list:
-    """Every run's scenario validated (as ``scen_dir/KEY.yaml``), none written: the first
-    bad one is the error before any file is."""
-    return [(r, scenario_of(r, scen_dir, write=False)) for r in runs]
+    """Every run's ``(run, scenario, file text)``, validated as ``scen_dir/KEY.yaml``, none
+    written: the first bad one is the error before any file is."""
+    return [(r, *_scenario_file(r, scen_dir)) for r in runs]
 
 
-def _write_scenarios(pairs, build_dir: Path) -> None:
-    for r, _sc in pairs:
-        atomic_write_text(build_dir / f"{r.key}.yaml", scenario_text(r)[1])
+def _write_scenarios(validated, build_dir: Path) -> None:
+    for r, _sc, text in validated:
+        atomic_write_text(build_dir / f"{r.key}.yaml", text)
 
 
-def _run_all(pairs, client):
-    """The validated ``[(run, scenario), ...]`` on the sweep engine (``client``: a
+def _run_all(validated, client):
+    """The :func:`_validated` runs on the sweep engine (``client``: a
     ``distributed.Client``), or one by one in this process when ``client`` is None."""
     from dehb_io import InputError
     from scenarios.closed_loop import simulate
     from scenarios.sweep import simulate_many
 
     if client is None:
-        return {r.key: judged(simulate(sc)) for r, sc in pairs}
-    runs = [r for r, _sc in pairs]
-    scs = [sc for _r, sc in pairs]
+        return {r.key: judged(simulate(sc)) for r, sc, _text in validated}
+    runs = [r for r, _sc, _text in validated]
+    scs = [sc for _r, sc, _text in validated]
     rows = simulate_many(scs, client, extract=judged)
     for sc, row in zip(scs, rows, strict=True):
         if row["status"] != "ok":
