@@ -42,6 +42,7 @@ from dehb_io.reading import (
     MAX_INPUT_BYTES,
     MAX_YAML_DEPTH,
     MAX_YAML_NODES,
+    not_a_file,
     read_text,
     read_yaml,
 )
@@ -60,9 +61,9 @@ __all__ = [
     "MAX_INPUT_BYTES", "MAX_SHOWN", "MAX_YAML_DEPTH", "MAX_YAML_NODES", "InputError",
     "NullBecause", "atomic_savefig", "atomic_write_bytes", "atomic_write_text",
     "check_keys", "check_out_dir", "check_out_file", "check_run_folder", "ensure_out_dir",
-    "json_safe", "json_text", "new_file_mode", "note", "read_json", "read_text", "read_yaml",
-    "referenced", "referenced_by", "require_int_arg", "require_mapping", "require_number",
-    "run_folder", "safe_folder_name", "shown",
+    "json_safe", "json_text", "new_file_mode", "not_a_file", "note", "read_json",
+    "read_text", "read_yaml", "referenced", "referenced_by", "require_int_arg",
+    "require_mapping", "require_number", "run_folder", "safe_folder_name", "shown",
 ]
 
 

@@ -64,6 +64,12 @@ _Loader.add_implicit_resolver(
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
 
+def not_a_file(path: str | os.PathLike) -> str:
+    """Why a reference to ``path``, found not to be a regular file, cannot be read: the words
+    of :func:`read_bytes`'s own lines (a folder, or nothing there)."""
+    return "is a folder, not a file" if Path(path).is_dir() else "no such file"
+
+
 def read_bytes(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES,
                key: str | None = None) -> bytes:
     """The content of the regular file ``path`` (at most ``limit`` bytes, else refused)."""

@@ -40,7 +40,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from dehb_io import InputError, read_yaml, referenced_by, require_mapping, shown
+from dehb_io import InputError, not_a_file, read_yaml, referenced_by, require_mapping, shown
 from vehicle.chassis import DT_MAX
 from vehicle.parameters import resolve_tyre
 
@@ -467,8 +467,7 @@ def _ref(value: str, folder: Path, src, key: str) -> str:
     p = Path(value)
     path = p if p.is_absolute() else (folder / p).resolve()
     if not path.is_file():
-        why = "is a folder, not a file" if path.is_dir() else "no such file"
-        raise InputError(src, key, f"{why}: {value}")
+        raise InputError(src, key, f"{not_a_file(path)}: {value}")
     return str(path)
 
 

@@ -16,7 +16,15 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from dehb_io import InputError, check_keys, read_yaml, require_mapping, require_number, shown
+from dehb_io import (
+    InputError,
+    check_keys,
+    not_a_file,
+    read_yaml,
+    require_mapping,
+    require_number,
+    shown,
+)
 from vehicle.chassis import DT_MAX, VEHICLE_KEYS, VEHICLE_OPTIONAL_KEYS, tyre_geometry
 from vehicle.tir import TyreParams, load_tyre
 
@@ -50,7 +58,7 @@ def resolve_tyre(value: str, folder=None, src=None, key: str | None = None) -> t
     path = (p if p.is_absolute() else (Path(folder) if folder else Path.cwd()) / p).resolve()
     if p.suffix.lower() in TYRE_SUFFIXES or "/" in value or "\\" in value or path.exists():
         if not path.is_file():
-            why = "is a folder, not a file" if path.is_dir() else "no such file"
+            why = not_a_file(path)
             if src is None:
                 raise InputError(value, key, why)
             raise InputError(src, key, f"{why}: {value}")
