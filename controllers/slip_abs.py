@@ -387,6 +387,8 @@ E_TURN = 4               # 1: the asymmetry was found in a turn (no yaw-moment d
 _V_SLIP_FLOOR = 0.1      # m/s, reference speeds below this are not divided by
 _CLIMB_FLOOR = 0.1      # the climb's ln-slip shortfall is capped at ln 10 (slip near or below 0)
 _F_FLOOR = 1.0           # N, forces below this carry no slope information
+_P_RATIO_FLOOR = 1e4     # Pa: the predicted climb's reference / pressure ratio reads both
+#                          above 0.1 bar (a corner still closing its pad gap reads ~0)
 _FREE_ACC = 0.5          # m/s^2: a wheel this close to the car's acceleration moves with it
 _FREE_SLIP = 0.05        # ... and this close to the estimate: further below it is a wheel
 #                          locked (at standstill on glare ice its acceleration is the car's
@@ -590,7 +592,7 @@ def _climb(row, lam, sp, dt_ecu):
     lam_c = lam
     k = sp[SP_CLIMB_RATE]
     if sp[SP_CLIMB_PRED] > 0.0 and row[S_LAM_PAST] >= sp[SP_LAM_MAX]:
-        p_floor = max(sp[SP_P_MIN], 1e4)
+        p_floor = max(sp[SP_P_MIN], _P_RATIO_FLOOR)
         lam_c = lam * max(row[S_P_REF], p_floor) / max(row[S_P_F], p_floor)
         k = sp[SP_CLIMB_PRED]
     g = min(math.log(lam_lo / max(lam_c, _CLIMB_FLOOR * lam_lo)), -math.log(_CLIMB_FLOOR))
