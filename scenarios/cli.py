@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import re
 import sys
 
 from dehb_io import InputError, check_out_dir, check_out_file, shown
@@ -52,9 +53,18 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+#: what argparse should read as a negative number, not an option: its own pattern (before
+#: Python 3.13) misses the exponent form, so ``--cycle -1e-3`` was "expected one argument"
+_NEGATIVE_NUMBER = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors as one line (``dehb run: --out: expected one argument``)
-    instead of the usage text and the message."""
+    instead of the usage text and the message, and ``-1e-3`` read as a number."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
 
     def error(self, message):
         self.exit(2, f"{self.prog}: {' '.join(message.split())} (see {self.prog} --help)\n")

@@ -263,3 +263,11 @@ def test_a_value_a_file_takes_from_its_base_is_the_bases_error(tmp_path, capsys)
     err = _one_line(capsys, "e.yaml: road.segments[0].mu_left: 9.0")
     assert "referenced by" not in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("value", ["-1e-3", "-2.5E-4", "-1e+2"])
+def test_a_negative_number_in_exponent_form_is_a_value_not_an_option(capsys, value):
+    # argparse's own pattern (before Python 3.13) reads -1e-3 as an option, so the range
+    # check never saw it: "--cycle: expected one argument"
+    assert cli.main(["tune", "--cycle", value]) == 2
+    assert str(float(value)) in _one_line(capsys, "--cycle", "s is outside 1e-5 .. 0.1 s")
