@@ -101,6 +101,15 @@ def test_catalogue_workers_are_range_checked(tmp_path, capsys, n):
     assert not out.exists()
 
 
+def test_closed_loop_codesign_workers_have_the_sweep_engines_bound(tmp_path, capsys):
+    # the same local cluster as catalogue and sweep: one bound (it was 1 .. 1024 here)
+    out = tmp_path / "X"
+    assert cli.main(["optimise", "--objective", "closed-loop", "--designs", "2", "--out",
+                     str(out), "--workers", "300"]) == 2
+    _one_line(capsys, "--workers", "outside 1 .. 256")
+    assert not out.exists()
+
+
 # ------------------------------------------------------------------ 5: empty NSGA-II front
 
 def test_nsga2_empty_front_is_reported_not_a_crash(tmp_path, capsys):
