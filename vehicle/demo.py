@@ -51,7 +51,7 @@ def summarise(res: VehicleResult) -> dict:
     v0 = float(res.vx[0])
     t_stop = res.stop_time()
     i_stop = int(np.searchsorted(res.t, t_stop)) if np.isfinite(t_stop) else len(res.t) - 1
-    dist = float(res.distance[i_stop])
+    dist = float(res.path[i_stop])    # along the path, as the scenario runs' metrics
     energy = res.energy()
     work = res.work()
     resid = float(energy[-1] - energy[0] - sum(w[-1] for w in work.values()))

@@ -81,6 +81,7 @@ class VehicleResult:
     yaw_rate = property(lambda s: s.x[:, ch.YAW_RATE])
     pitch = property(lambda s: s.x[:, ch.PITCH])
     roll = property(lambda s: s.x[:, ch.ROLL])
+    #: earth-frame CoG position x (m); the distance run is :attr:`path`
     distance = property(lambda s: s.x[:, ch.POS_X])
     omega = property(lambda s: s.x[:, ch.OMEGA:ch.OMEGA + 4])
     kappa = property(lambda s: s.wheel[:, :, ch.OUT_KAPPA])
@@ -89,6 +90,15 @@ class VehicleResult:
     Fy = property(lambda s: s.wheel[:, :, ch.OUT_FY])
     Fz = property(lambda s: s.wheel[:, :, ch.OUT_FZ])
     locked = property(lambda s: s.wheel[:, :, ch.OUT_LOCKED] > 0.5)
+
+    @property
+    def path(self) -> np.ndarray:
+        """Distance run along the trajectory (m) at each sample, from 0: the sum of the
+        chords between successive earth-frame CoG positions, as
+        ``scenarios.metrics.path_length`` measures a trace (``x - x[0]`` to rounding on a
+        straight stop; the arc in a turn or a spin, where earth x alone falls short)."""
+        steps = np.hypot(np.diff(self.x[:, ch.POS_X]), np.diff(self.x[:, ch.POS_Y]))
+        return np.concatenate(([0.0], np.cumsum(steps)))
 
     @property
     def ax(self) -> np.ndarray:

@@ -405,3 +405,22 @@ def test_residual_carcass_damping_keeps_the_energy_balance_and_is_off_when_left_
             for car in (left_out, dict(bev, carcass_damping_residual_long_s=0.0))]
     np.testing.assert_array_equal(runs[0].vx, runs[1].vx)
     np.testing.assert_array_equal(runs[0].vx, slow[0].vx)
+
+
+def test_the_distance_run_is_the_path_not_earth_x(stop_locking):
+    from vehicle.demo import summarise
+    from vehicle.sim import VehicleResult
+
+    res = stop_locking
+    run = res.t <= res.stop_time()
+    # a straight stop: the chords add up to earth x, to rounding
+    assert np.allclose(res.path[run], res.distance[run] - res.distance[0], rtol=0, atol=1e-9)
+    assert summarise(res)["stopping_distance_m"] == pytest.approx(
+        res.distance[run][-1] - res.distance[0], abs=1e-3)
+    # a quarter circle of radius 20 m: the arc (31.42 m), where earth x reads 20 m
+    th = np.linspace(0.0, np.pi / 2, 2001)
+    x = np.zeros((th.size, ch.N_STATES))
+    x[:, ch.POS_X], x[:, ch.POS_Y] = 20.0 * np.sin(th), 20.0 * (1.0 - np.cos(th))
+    arc = VehicleResult(th, x, np.zeros((th.size, 4, ch.N_OUT)), res.p, res.brake_torque)
+    assert arc.path[-1] == pytest.approx(10.0 * np.pi, rel=1e-6)
+    assert arc.distance[-1] == pytest.approx(20.0)
