@@ -57,6 +57,7 @@ from __future__ import annotations
 import copy
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -321,10 +322,15 @@ def on_vehicle(runs: list[Run], vehicle: str | None) -> list[Run]:
 
 def run_catalogue(out: Path, abs_type: str | None = None, workers: int | None = None,
                   subset: str = "all", scheduler: str | None = None,
-                  vehicle: str | None = None) -> tuple[list[dict], dict]:
+                  vehicle: str | None = None,
+                  report: Callable[[list[dict], dict], None] | None = None,
+                  ) -> tuple[list[dict], dict]:
     """Run the catalogue into ``out`` (scenario files of every run in ``out/scenarios``);
     returns the criteria rows and the raw results.  ``vehicle`` (a set's name or an
-    absolute YAML path) replaces every catalogue file's own car (bev_midsize)."""
+    absolute YAML path) replaces every catalogue file's own car (bev_midsize).
+    ``report(rows, res)`` (for example :func:`write_report` bound to ``out``) runs before
+    the new ``scenarios/`` is swapped in: if it fails, the folder keeps the earlier run's
+    scenario files beside the earlier report."""
     from contextlib import nullcontext
 
     from dehb_io import check_run_folder, run_folder
@@ -363,7 +369,9 @@ def run_catalogue(out: Path, abs_type: str | None = None, workers: int | None = 
             more = _validated(on_vehicle(more, vehicle), scen_dir)
             _write_scenarios(more, build)
             res.update(_run_all(more, client))
-    rows = judge(res, subset)
+        rows = judge(res, subset)
+        if report is not None:
+            report(rows, res)
     return rows, res
 
 
@@ -578,10 +586,6 @@ def write_report(out: Path, rows: list[dict], res: dict, abs_type: str | None,
     import json
 
     out = Path(out)
-    atomic_write_text(out / "catalogue.json",
-                      json.dumps([{k: (None if isinstance(v, float) and not math.isfinite(v)
-                                       else v) for k, v in r.items()} for r in rows],
-                                 indent=1))
     judged = [r for r in rows if r["pass"] is not None]
     reg = [r for r in judged if r["kind"] == "R13-H"]
     lines = [f"# ABS test catalogue ({abs_type or 'scenario default'} ABS)", "",
@@ -599,6 +603,11 @@ def write_report(out: Path, rows: list[dict], res: dict, abs_type: str | None,
     if plots:
         lines += ["", *_plots(out, rows, res)]
     atomic_write_text(out / "report.md", "\n".join(lines) + "\n")
+    # the table a program reads last: a failure above leaves the earlier one in place
+    atomic_write_text(out / "catalogue.json",
+                      json.dumps([{k: (None if isinstance(v, float) and not math.isfinite(v)
+                                       else v) for k, v in r.items()} for r in rows],
+                                 indent=1))
 
 
 def _plots(out, rows, res):

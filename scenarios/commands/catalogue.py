@@ -45,9 +45,10 @@ def run(args) -> int:
         # a file by its absolute path: the run files are written into OUT/scenarios
         vehicle = (str(path.resolve()) if Path(args.vehicle).suffix in (".yaml", ".yml")
                    else args.vehicle)
-    rows, res = run_catalogue(out, args.abs_type, args.workers, args.subset,
-                              args.scheduler, vehicle=vehicle)
-    write_report(out, rows, res, args.abs_type, plots=not args.no_plots, vehicle=vehicle)
+    rows, res = run_catalogue(
+        out, args.abs_type, args.workers, args.subset, args.scheduler, vehicle=vehicle,
+        report=lambda rows, res: write_report(out, rows, res, args.abs_type,
+                                              plots=not args.no_plots, vehicle=vehicle))
     judged = [r for r in rows if r["pass"] is not None]
     for r in judged:
         if not r["pass"]:

@@ -64,6 +64,29 @@ def test_a_finished_catalogue_holds_only_its_own_scenarios(tmp_path, capsys):
 
 # ------------------------------------------------------------------ 3: --scheduler's form
 
+def test_a_report_that_cannot_be_written_keeps_the_earlier_runs_scenarios(
+        tmp_path, capsys, monkeypatch):
+    # the new scenarios/ is swapped in only after the report is written: a full disk while
+    # writing it left the new scenario files beside the earlier report
+    import scenarios.abs_catalogue as cat
+
+    out = tmp_path / "cat"
+    (out / "scenarios").mkdir(parents=True)
+    (out / "scenarios" / "sudden_low_40.yaml").write_text("an earlier run's\n")
+    (out / "report.md").write_text("the earlier report\n")
+    before = _files(out)
+
+    def full_disk(*a, **k):
+        raise OSError(28, "No space left on device", str(out / "report.md"))
+
+    monkeypatch.setattr(cat, "write_report", full_disk)
+    assert cli.main(["catalogue", "--subset", "fast", "--out", str(out), "--workers", "1",
+                     "--no-plots"]) == 2
+    _one_line(capsys, "No space left on device")
+    assert _files(out) == before
+    assert sorted(p.name for p in out.iterdir()) == ["report.md", "scenarios"]
+
+
 @pytest.mark.parametrize("address", ["notanaddress", "nope", "http://127.0.0.1:8786",
                                      "tcp://127.0.0.1:99999"])
 def test_catalogue_malformed_scheduler_writes_nothing(tmp_path, capsys, address):
