@@ -10,6 +10,7 @@ reported from the driver's demand (R13) and against the ideal distance.
     .venv/bin/python bench/slip_abs_catalogue.py --grid [--abs ...] [--speeds KMH ...]
                                                  [--relaxations S ...] [--jobs N]
                                                  [--vehicle FILE.yaml] [--known-peak]
+                                                 [--ceiling]
 
 ``--grid`` runs the same stops over a grid instead of the case list: two relaxation scales
 (the bench's 0.3 and the tyre files' own lengths, 1.0) x four roads (dry 1.0, wet 0.7, snow
@@ -28,6 +29,13 @@ the four), the peak search, the friction cap and floor off, the dither at its le
 everything else (speed estimate, first application, climb, regulation, releases) as shipped.
 Set against the ECU's own rows it separates what the peak search costs from what the rest
 of the loop and the car cost.
+
+``--ceiling`` adds the actuator's ceiling (rows ``actuator-ceiling``): no ECU, the car braked
+by each wheel's ``min(T_b / R, F_peak)`` with ``T_b`` the caliper torque of the same corners
+under the driver's full demand (the locked-wheel run: the fastest build-up they give, the
+pad-gap closure included) and ``F_peak`` the ideal's peak force (:func:`ceiling_stop`).  No
+ABS on these corners brakes harder, so a stop short of its target there is short because of
+the actuator, and one short only in the ECU's rows because of the ECU.
 
 The base scenario is ``scenarios/emergency_130.yaml`` (relaxation_scale 0.3, 150 bar
 demand, rear share 0.45) on the ABS test catalogue's road (``scenarios/catalogue/``): the
@@ -99,6 +107,7 @@ CASES = [
     ("suv_snow_40", 40, 0.3, SUV, 0.3),
 ]
 KNOWN = "slip-known-peak"   # --known-peak's rows
+CEILING = "actuator-ceiling"   # --ceiling's rows
 QUICK = ("dry_100", "wet_100", "snow_80", "ice_50", "relax1_dry_100", "suv_dry_100")
 
 # --grid: road -> (friction, issue 11's utilisation target for the slip ECU)
@@ -248,6 +257,43 @@ def known_peak_params(sc, name, folder=None):
     return str(out), lam
 
 
+def ceiling_stop(tr, pv, mu, v0):
+    """The stop of an ABS that is perfect but for the actuator (``--ceiling``): each wheel
+    brakes with ``min(T_b(t) / R, F_peak)``, where ``T_b(t)`` is the caliper torque of the
+    same car's corners under the driver's full demand with no ABS (``tr``, the locked-wheel
+    run: the fastest build-up the corners give, the pad-gap closure included) and
+    ``F_peak`` the wheel's peak force at the loads of the tyre-limited steady stop
+    (``vehicle.ideal_stop``, as the ideal it is set against).  The car's speed and distance
+    are integrated from ``v0`` with the ideal's drag and grade, on the trace's own times.
+    Every idealisation is generous (the tyre force follows the torque at once, no wheel
+    inertia, no relaxation, the peak held exactly), so no ABS on these corners reaches a
+    higher MFDD: a stop short of the target here is short because of the actuator."""
+    import numpy as np
+
+    from vehicle import chassis as ch
+    from vehicle.ideal_stop import peak_braking_force, tyre_limited_deceleration
+
+    tp = pv[ch.P_TYRE:]
+    vs = np.linspace(0.0, v0, 81)
+    fpk = np.empty((4, vs.size))
+    for j, vj in enumerate(vs):
+        _, fz, _ = tyre_limited_deceleration(pv, [mu] * 4, float(vj), detail=True)
+        for i in range(4):
+            fpk[i, j] = peak_braking_force(fz[i], mu, tp, float(vj))[0]
+    t = tr["t_s"]
+    tb = np.array([tr[f"T_brake_{c}_Nm"] for c in ("FL", "FR", "RL", "RR")])
+    m, rw = pv[ch.P_M], pv[ch.P_RW]
+    v, x = np.empty(t.size), np.zeros(t.size)
+    v[0] = v0
+    for k in range(t.size - 1):
+        f = sum(min(abs(tb[i, k]) / rw, float(np.interp(v[k], vs, fpk[i]))) for i in range(4))
+        a = (f + pv[ch.P_HALF_RHO_CDA] * v[k] ** 2) / m + pv[ch.P_G] * pv[ch.P_SIN_GRADE]
+        dt = t[k + 1] - t[k]
+        v[k + 1] = max(v[k] - a * dt, 0.0)
+        x[k + 1] = x[k] + 0.5 * (v[k] + v[k + 1]) * dt
+    return t, x, v
+
+
 def run_case(args):
     import numpy as np
 
@@ -256,6 +302,20 @@ def run_case(args):
     from vehicle.ideal_stop import tyre_limited_stop
 
     name, kmh, mu, tyre, relax, abs_type, *vehicle = args
+    if abs_type == CEILING:
+        sc = scenario(name, kmh, mu, tyre, relax, "slip", *vehicle)
+        res = simulate(dataclasses.replace(sc, abs_enabled=False))
+        pv = res.prepared["pv"]
+        ideal = tyre_limited_stop(pv, [mu * sc.mu_scale] * 4, sc.v0)
+        t, x, v = ceiling_stop(res.trace, pv, mu * sc.mu_scale, sc.v0)
+        mfdd = metrics.mfdd_r13(t, x, v, sc.v0)
+        return {"case": name, "abs": abs_type, "v0_kmh": kmh, "mu": mu,
+                "tyre": Path(tyre).stem, "relaxation_scale": relax,
+                "mfdd": mfdd, "mfdd_ideal": ideal["mfdd_mps2"],
+                "utilisation": mfdd / ideal["mfdd_mps2"],
+                "sd_m": metrics.stopping_distance(t, x, v, sc.t_brake_start),
+                "sd_from_contact_m": float("nan"), "sd_ideal_m": ideal["distance_m"],
+                "t_contact_s": float("nan"), "longest_lock_s": 0.0}
     known = abs_type == KNOWN
     sc = scenario(name, kmh, mu, tyre, relax, "slip" if known else abs_type, *vehicle)
     if known:
@@ -292,6 +352,10 @@ def main(argv=None):
     ap.add_argument("--known-peak", action="store_true",
                     help="also the slip ECU told the road: its centre fixed at the true "
                          "curve's aim slip, the peak search off (what the search costs)")
+    ap.add_argument("--ceiling", action="store_true",
+                    help="also the actuator's ceiling: a perfect ABS on these corners, each "
+                         "wheel at min(caliper torque of the full-demand build-up / R, its "
+                         "peak force) (ceiling_stop)")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--only", nargs="*")
     ap.add_argument("--jobs", type=int, default=1)
@@ -313,6 +377,8 @@ def main(argv=None):
     types = ("threshold", "slip") if a.abs == "both" else (a.abs,)
     if a.known_peak:
         types = (*types, KNOWN)
+    if a.ceiling:
+        types = (*types, CEILING)
     if a.grid:
         speeds = tuple(a.speeds) if a.speeds else GRID_SPEEDS
         cases = grid_cases(speeds, tuple(a.relaxations) if a.relaxations else GRID_RELAXATIONS)

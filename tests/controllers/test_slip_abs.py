@@ -958,6 +958,37 @@ def test_known_peak_aim_lies_where_the_true_curve_has_the_target_elasticity(mu, 
     assert sp[sa.SP_ES_GAIN] == 0.0 and sp[sa.SP_FLOOR_FACTOR] == 0.0
 
 
+def test_the_actuator_ceiling_is_the_ideal_behind_a_torque_step_and_the_torque_below_it():
+    """``--ceiling``'s stop (bench/slip_abs_catalogue.py ceiling_stop) on made-up caliper
+    torques.  A step far above every wheel's peak at 0.2 s: the car rolls at v0 until then
+    (drag only) and from there is the tyre-limited ideal, so its MFDD is the ideal's and its
+    distance the ideal's plus the roll.  A constant 300 N m a wheel, far below the peaks:
+    v' = -(a0 + k v^2) with a0 = 4 T / (R m) and k the drag's, whose band distance is by
+    hand se - sb = ln((a0 + k vb^2) / (a0 + k ve^2)) / (2 k)."""
+
+    b = _bench()
+    sc = _scenario(100, 1.0)
+    pv = prepare(sc)["pv"]
+    v0 = sc.v0
+    t = np.arange(0.0, 12.0, 1e-3)
+    ideal = tyre_limited_stop(pv, [1.0] * 4, v0)
+    step = {f"T_brake_{c}_Nm": np.where(t >= 0.2, 1e6, 0.0) for c in ("FL", "FR", "RL", "RR")}
+    tt, x, v = b.ceiling_stop(dict(step, t_s=t), pv, 1.0, v0)
+    assert metrics.mfdd_r13(tt, x, v, v0) == pytest.approx(ideal["mfdd_mps2"], rel=2e-3)
+    stop = metrics.stopping_distance(tt, x, v, 0.0)
+    assert stop == pytest.approx(ideal["distance_m"] + 0.2 * v0, rel=2e-3)
+    m, rw, k = pv[ch.P_M], pv[ch.P_RW], pv[ch.P_HALF_RHO_CDA] / pv[ch.P_M]
+    assert pv[ch.P_SIN_GRADE] == 0.0
+    t = np.arange(0.0, 40.0, 1e-3)
+    low = {f"T_brake_{c}_Nm": np.full(t.size, 300.0) for c in ("FL", "FR", "RL", "RR")}
+    tt, x, v = b.ceiling_stop(dict(low, t_s=t), pv, 1.0, v0)
+    a0 = 4 * 300.0 / (rw * m)
+    vb, ve = 0.8 * v0, 0.1 * v0
+    band = np.log((a0 + k * vb**2) / (a0 + k * ve**2)) / (2 * k)
+    assert metrics.mfdd_r13(tt, x, v, v0) == pytest.approx((vb**2 - ve**2) / (2 * band),
+                                                           rel=1e-3)
+
+
 def test_a_floor_asked_of_a_corner_still_holding_pressure_dumps_outright():
     # the first application on ice: the contact shock has taken the corner to 18 bar, the
     # wheel is at slip 0.2, past its command (0.092) but below release_factor x it (0.46).
