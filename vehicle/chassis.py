@@ -82,7 +82,12 @@ wheel's spin on the carcass with a ratio ``V / (2 sigma_k w_n)``, ``w_n = sqrt(K
 (``tests/vehicle/test_chassis.py``).
 
 Brake torque and rolling resistance are friction torques.  A wheel that cannot
-stop within a step gets them as ``-T sign(omega)`` inside the RK4 stages.  A
+stop within two steps gets them as ``-T sign(omega)`` inside the RK4 stages: its spin
+``|omega|`` exceeds ``2 dt`` times its rate toward zero with them, ``T / I_w`` less the
+spin-up the tyre and the drive give it.  (Until 2026-12-25 the test added that spin-up
+to ``T / I_w``: a braked wheel turning below ~2 m/s then took its stages without the
+brake, spun up by the tyre, and its relaxed slip followed a fifth of its slip speed;
+``test_a_slowly_turning_braked_wheel_is_stepped_with_its_brake_torque``.)  A
 wheel whose friction can hold it through the step (predicted from the first
 stage) is set to ``omega = 0`` and held there through all stages.  Any other
 wheel near lock is advanced without them and then projected: ``omega <- 0`` if
@@ -699,7 +704,11 @@ def vehicle_step(x, T_brake, T_drive, mu_scale, p, dt, work, out):
     for i in range(4):
         t_max = T_brake[i] + p[P_FRR] * out[i, OUT_FZ] * rw
         om = x[OMEGA + i]
-        if abs(om) > 2.0 * dt * (abs(k1[OMEGA + i]) + t_max / iw):
+        # far from lock: with the friction on, the spin cannot reach zero within twice
+        # the step.  The rate toward zero is the friction's t_max / I_w less what the
+        # tyre and the drive spin the wheel up by (k1, friction off), signed along omega
+        toward = t_max / iw - _sgn(om) * k1[OMEGA + i]
+        if abs(om) > 2.0 * dt * max(toward, 0.0):
             fric[i] = 1.0
         elif abs(om + dt * k1[OMEGA + i]) <= dt * t_max / iw:
             fric[i] = -1.0

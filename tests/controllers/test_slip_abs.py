@@ -313,8 +313,9 @@ def test_first_climb_before_any_peak_reads_the_slip_the_corner_is_about_to_give(
 def test_the_predicted_first_climb_stops_a_dry_30_kmh_car_shorter_than_locked_wheels(tmp_path):
     # the catalogue's stop_dry_30 criterion (ABS no longer than locked wheels), on the
     # catalogue's own scenario: 5.646 m without the prediction against 5.583 m locked; with
-    # it 5.561 m (2026-12-25).  The locked twin as the catalogue runs it (rear_share 1: all
-    # four wheels locked).  No wheel locks under the ABS
+    # it 5.561 m (2026-12-25; since the vehicle step's fix that day 5.635, 5.584 and
+    # 5.553 m).  The locked twin as the catalogue runs it (rear_share 1: all four wheels
+    # locked).  No wheel locks under the ABS
     from dehb_io import read_yaml
     from scenarios.abs_catalogue import deep_merge
     from scenarios.schema import scenario_from_dict
@@ -332,7 +333,7 @@ def test_the_predicted_first_climb_stops_a_dry_30_kmh_car_shorter_than_locked_wh
         sc = scenario_from_dict(deep_merge(base, over), path)
         runs[name] = simulate(sc)
     sd = {k: r.summary()["stopping_distance_m"] for k, r in runs.items()}
-    assert sd["slip"] < sd["locked"] < sd["off"]          # measured 5.561 < 5.583 < 5.646
+    assert sd["slip"] < sd["locked"] < sd["off"]          # measured 5.553 < 5.584 < 5.635
     tr = runs["slip"].trace
     for c in CORNERS:
         assert metrics.wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"],
@@ -655,22 +656,24 @@ def test_speed_estimate_comes_down_to_a_wheel_that_rolls_free():
             assert st[4, sa.E_V_REF] == pytest.approx(10.0, abs=1e-9)
 
 
-@pytest.mark.parametrize("kmh, mu, key, on_min, off_max", [
-    (30, 1.0, "friction_floor_factor", 0.95, 0.94),      # measured 0.955 and 0.931
-    (30, 0.1, "friction_cap_factor", 0.90, 0.85),        # measured 0.963 and 0.799
+@pytest.mark.parametrize("kmh, mu, key, on_min, gain_min", [
+    (30, 1.0, "friction_floor_factor", 0.95, 0.015),     # measured 0.963 and 0.944
+    (30, 0.1, "friction_cap_factor", 0.90, 0.10),        # measured 0.969 and 0.789
 ])
 def test_friction_bounds_use_the_road_in_short_stops(tmp_path, undamped_car, kmh, mu, key,
-                                                    on_min, off_max):
+                                                    on_min, gain_min):
     # what each bound buys is measured on the car without its residual carcass damper
-    # (the figures beside the cases); on the shipped car it must meet the same bar
+    # (the figures beside the cases: with the bound, without it; before the vehicle
+    # step's fix of 2026-12-25, "A braked wheel turning slowly" in README.md, 0.955 and
+    # 0.931, 0.963 and 0.799); on the shipped car it must meet the same bar
     off = _variant(tmp_path, "off", **{key: 0.0})
     bare = dataclasses.replace(_scenario(kmh, mu), vehicle=undamped_car())
     u_on, _ = _utilisation(bare)
     u_off, _ = _utilisation(dataclasses.replace(bare, abs_params=off))
-    assert u_on >= on_min and u_off <= off_max
+    assert u_on >= on_min and u_on - u_off >= gain_min
     sc = _scenario(kmh, mu)
     u_on, res = _utilisation(sc)
-    assert u_on >= on_min                                # measured 0.952 and 0.966
+    assert u_on >= on_min                                # measured 0.961 and 0.983
     tr = res.trace
     for c in CORNERS:
         assert metrics.wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"],

@@ -424,3 +424,35 @@ def test_the_distance_run_is_the_path_not_earth_x(stop_locking):
     arc = VehicleResult(th, x, np.zeros((th.size, 4, ch.N_OUT)), res.p, res.brake_torque)
     assert arc.path[-1] == pytest.approx(10.0 * np.pi, rel=1e-6)
     assert arc.distance[-1] == pytest.approx(20.0)
+
+
+def test_a_slowly_turning_braked_wheel_is_stepped_with_its_brake_torque(params):
+    # 2 m/s, the front-left wheel braked at 2300 N m (1931 rad/s^2 with the rolling
+    # resistance), turning at 1.6 m/s (kinematic slip 0.2) with its tyre at slip 0.045,
+    # whose force spins it up at 1323 rad/s^2: ~8 ms from standing still.  One 1 ms step
+    # (the closed loop's) must give the wheel and its relaxed slip what ten 0.1 ms steps
+    # give.  The far-from-lock test used to add the tyre's spin-up to the brake's instead
+    # of setting them against each other (2 dt (1323 + 1931) = 6.5 rad/s > 4.76), so this
+    # wheel took the stages without its brake torque and the projection after them: the
+    # stages spun it up by ~1.3 rad/s, and its relaxed slip grew by a fifth of what it
+    # should (the slip ECU's stops below ~2 m/s)
+    def state():
+        x = ch.initial_state(params, 2.0)
+        x[ch.OMEGA] = 1.6 / params[ch.P_RW]
+        x[ch.KAPPA] = -0.045
+        return x
+
+    tb = np.array([2300.0, 0.0, 0.0, 0.0])
+    zero, one = np.zeros(4), np.ones(4)
+    work = np.zeros((ch.N_WORK_ROWS, ch.N_STATES))
+    out = np.zeros((4, ch.N_OUT))
+    coarse = state()
+    ch.vehicle_step(coarse, tb, zero, one, params, 1e-3, work, out)
+    assert out[0, ch.OUT_LOCKED] == 0.0
+    fine = state()
+    for _ in range(10):
+        ch.vehicle_step(fine, tb, zero, one, params, 1e-4, work, out)
+    d_kappa = fine[ch.KAPPA] - state()[ch.KAPPA]
+    assert d_kappa < -1e-4                                    # the slip grows
+    assert coarse[ch.KAPPA] - fine[ch.KAPPA] == pytest.approx(0.0, abs=0.02 * abs(d_kappa))
+    assert coarse[ch.OMEGA] == pytest.approx(fine[ch.OMEGA], abs=0.01)
