@@ -493,6 +493,23 @@ def judge(res: dict, subset: str = "all") -> list[dict]:
         if not key.startswith("stop_") or key.endswith("__locked"):
             continue
         rows += _stop_rows(key, r, res[key + "__locked"])
+    return rows + _spin_rows(res)
+
+
+def _spin_rows(res: dict) -> list[dict]:
+    """A failing row for each ABS run whose car spun (``summary.json``'s ``spun``: a
+    heading change over 90 deg, or travel backwards, :func:`scenarios.metrics.spin_check`),
+    so that no stopping distance or lock row of a spun car passes unremarked.  None for a
+    car that kept its heading, so the catalogue's row counts stay those of its criteria.
+    The locked-wheel twins and the k tests (no ABS, the regulation's own method) are not
+    judged."""
+    rows = []
+    for key, r in sorted(res.items()):
+        if key.endswith("__locked") or key.startswith("k_") or not r["summary"].get("spun"):
+            continue
+        rows.append(_row(key, "the car did not spin (heading change, backwards travel)",
+                         r["summary"].get("max_yaw_change_deg"), "<= 90, not backwards",
+                         "deg", False, "issue 11 (catalogue)", "target"))
     return rows
 
 

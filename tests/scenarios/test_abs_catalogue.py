@@ -247,6 +247,22 @@ def test_a_stop_that_does_not_end_within_its_run_fails_its_rows_instead_of_crash
     assert fail_line({**util, "value": 0.8466}).endswith("= 0.8466 (limit >= 0.9)")
 
 
+def test_a_car_that_spins_fails_a_row_of_its_own(tmp_path):
+    # split adhesion from 50 km/h with the ABS off: the front wheels lock and the car turns
+    # 140 deg (the audit's split-mu run spun the same way); its stopping-distance rows
+    # alone would not say so.  A car that keeps its heading adds no row, and the locked
+    # twins and the k tests (no ABS by the regulation's method) are not judged
+    spun = cat.run_one(cat.Run("split_50", "split_50.yaml", {"abs": {"enabled": False}}),
+                       str(tmp_path))
+    assert spun["summary"]["spun"] and spun["summary"]["max_yaw_change_deg"] > 90.0
+    straight = {"summary": {"spun": False, "max_yaw_change_deg": 0.1}}
+    rows = cat._spin_rows({"split_50": spun, "split_50__locked": spun,
+                           "k_front_high__002.00bar": spun, "stop_dry_50": straight})
+    assert [(r["test"], r["pass"], r["unit"]) for r in rows] == [("split_50", False, "deg")]
+    assert rows[0]["value"] == spun["summary"]["max_yaw_change_deg"]
+    json.dumps(rows, allow_nan=False)
+
+
 def test_k_test_applies_the_pedal_in_0_3_s_so_k_is_the_road_not_the_step(tmp_path):
     # App. 2 1.1: k is the largest braking force without lock at a constant input held
     # 40 -> 20 km/h.  The catalogue's k tests press the pedal in 0.3 s (ramp_s): a step input
