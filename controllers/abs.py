@@ -93,6 +93,13 @@ quarter-car rig of the tests, which checks the fixed-rate cycle above):
   the reduction until it comes back; held there at ``p_min`` for 80 ms the floor gives way
   to ``p_min_deep_slip`` and the lock memory is halved (ice); the 80 ms count restarts only
   once the wheel is back below the trip slip or the reference leaves the floor;
+- a wheel's first lock below ``first_release_outright_below_bar`` of measured pressure is
+  released outright (reference 0) until the pressure is below ``release_until_fraction``
+  of the lock pressure, and the lock pressure is remembered as ``first_release_fraction``
+  of what was measured: no dry, wet or snow road locks a wheel that low, so the road is
+  ice and the pads' contact shock (13 bar against a lock pressure of ~5 on the SUV file)
+  overshot it; the reduce ramp, a multiple of that lock pressure, took ~0.2 s to empty the
+  corner and the wheel stayed locked for 0.27 s;
 - yaw-moment build-up delay on a split front axle (:func:`_yaw_moment_delay`), then rear
   select-low.
 
@@ -232,7 +239,8 @@ AP_FRIC_FLOOR = 42       # g: -a scales with the friction the car has shown down
 AP_FRIC_FULL = 43        # g: ... and is the file's value from this friction up
 AP_FRIC_DECAY = 44       # g/s: the held friction falls at most this fast
 AP_REL_FRIC = 45         # 1: the outright release's trigger and end scale as -a does
-N_ABS_PARAMS = 46
+AP_FIRST_OUTRIGHT = 46   # Pa: a first lock below this measured pressure is released outright
+N_ABS_PARAMS = 47
 
 _DEEP_FLOOR_S = 0.08      # s deep in slip at p_min before the floor gives way to p_min_deep
 
@@ -279,6 +287,7 @@ _ABS_SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "release_until_bar": (AP_RELEASE_UNTIL, 1e5, 0.0, 50.0),
     "release_until_fraction": (AP_RELEASE_FRAC, 1.0, 0.0, 1.0),
     "first_release_fraction": (AP_FIRST_DROP, 1.0, 0.0, 1.0),
+    "first_release_outright_below_bar": (AP_FIRST_OUTRIGHT, 1e5, 0.0, 500.0),
     "first_apply_contact_ms": (AP_FIRST_CONTACT, 1e-3, 0.0, 2000.0),
     "deep_slip_release_ms": (AP_DEEP_RELEASE, 1e-3, 0.0, 2000.0),
     "threshold_friction_floor_g": (AP_FRIC_FLOOR, 1.0, 0.02, 1.5),
@@ -330,6 +339,7 @@ _ABS_WHY: dict[str, str] = {
     "release_until_bar": "pads kept near the disc: a few bar",
     "release_until_fraction": "a fraction of the lock pressure, 0-1",
     "first_release_fraction": "a fraction of the first lock pressure; 1 = no step",
+    "first_release_outright_below_bar": "a pressure, 0-500 bar; 0 = never",
     "first_apply_contact_ms": "a DEHB gap closure, 0-2 s",
     "deep_slip_release_ms": "0 = never; a few ECU cycles to a couple of seconds",
     "threshold_friction_floor_g": "a friction the car shows, 0.02-1.5 g",
@@ -353,7 +363,7 @@ S_P_MEAS = 10            # Pa, measured corner pressure this cycle
 S_V_FILT = 11            # m/s, low-passed wheel speed (the slip's)
 S_RECOVERED = 12         # 1 once the wheel is back below lambda1 after a reduction
 S_DEEP_T = 13            # s, time the wheel has been (nearly) locked
-S_RELEASE = 14           # 1 while the wheel is being released (reference 0)
+S_RELEASE = 14           # 1 while the wheel is being released (reference 0); 2: a first lock's
 S_T_APPLY = 15           # s, time since the driver's demand rose from zero (first application)
 E_V_REF = 0
 E_SLOPE = 1
@@ -634,6 +644,12 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
                     # the first lock: the first application may have overshot the road's
                     # lock pressure by any amount (ice: 2-3 times), drop at once
                     p *= ap[AP_FIRST_DROP]
+                    if row[S_P_LOCK] < ap[AP_FIRST_OUTRIGHT]:
+                        # a first lock at a pressure no dry, wet or snow road locks at: the
+                        # pads' contact overshot ice, so dump outright, and remember the
+                        # lock pressure as the drop's share of what was measured
+                        row[S_RELEASE] = 2.0
+                        row[S_P_LOCK] *= ap[AP_FIRST_DROP]
                 _enter(row, PH_REDUCE)
             elif a_w >= -dec_a:
                 # a -a transient without slip: the wheel was not locking
@@ -745,9 +761,15 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
         # until the measured pressure is down to release_until
         if ph == PH_REDUCE and ap[AP_RELEASE_DECEL] > 0.0 \
                 and a_w < -ap[AP_RELEASE_DECEL] * f_rel:
-            row[S_RELEASE] = 1.0
-        if ph != PH_REDUCE or row[S_P_MEAS] <= max(ap[AP_RELEASE_UNTIL] * f_rel,
-                                                   ap[AP_RELEASE_FRAC] * row[S_P_LOCK]):
+            row[S_RELEASE] = max(row[S_RELEASE], 1.0)
+        if row[S_RELEASE] > 1.5:
+            # the first lock's outright release (first_release_outright_below_bar) ends
+            # with the reduction or at release_until_fraction of the remembered lock
+            # pressure: release_until_bar lies above the whole of it
+            if ph != PH_REDUCE or row[S_P_MEAS] <= ap[AP_RELEASE_FRAC] * row[S_P_LOCK]:
+                row[S_RELEASE] = 0.0
+        elif ph != PH_REDUCE or row[S_P_MEAS] <= max(ap[AP_RELEASE_UNTIL] * f_rel,
+                                                     ap[AP_RELEASE_FRAC] * row[S_P_LOCK]):
             row[S_RELEASE] = 0.0
         if row[S_RELEASE] > 0.5:
             p = 0.0

@@ -59,6 +59,7 @@ release_scales_with_friction: 0.0  # off, as the release it scales (release_dece
 release_until_bar: 3.0
 release_until_fraction: 0.0
 first_release_fraction: 1.0
+first_release_outright_below_bar: 0.0
 first_apply_contact_ms: 0.0
 threshold_friction_floor_g: 1.0   # a fixed -a (floor = full)
 threshold_friction_full_g: 1.0

@@ -26,6 +26,7 @@ from numba import njit
 from controllers.abs import (
     ABS_FILE,
     AP_CYCLE_TIME,
+    AP_FIRST_OUTRIGHT,
     AP_REAPPLY_PERIOD,
     AP_REAPPLY_STEP,
     AP_SLIP_THRESHOLD,
@@ -432,9 +433,15 @@ def test_on_glare_ice_a_wheel_deep_in_slip_at_the_lower_floor_is_released(tmp_pa
                              segments=(RoadSegment(0.0, 0.05, 0.05),), abs_type="threshold",
                              t_end=6.0)
     locks, deep = {}, {}
-    for release in (True, False):
+    for release in (True, False, "shipped"):
         text = ABS_FILE.read_text()
-        if not release:
+        if release != "shipped":
+            # the deep-slip release alone: the first lock's outright release (2026-12-25,
+            # first_release_outright_below_bar) takes this wheel's first lock away too
+            text = text.replace("first_release_outright_below_bar: 20.0",
+                                "first_release_outright_below_bar: 0.0")
+            assert "first_release_outright_below_bar: 0.0" in text
+        if release is False:
             text = text.replace("deep_slip_release_ms: 80.0", "deep_slip_release_ms: 0.0")
             assert "deep_slip_release_ms: 0.0" in text
         params = tmp_path / f"abs_{release}.yaml"
@@ -445,7 +452,8 @@ def test_on_glare_ice_a_wheel_deep_in_slip_at_the_lower_floor_is_released(tmp_pa
     # measured 0.21 s and 0.80 s (on the car without its residual carcass damper 0.14 s and
     # 0.43 s); mu 0.05 lies below the catalogue, where R13-H's brief lock is not judged
     assert locks[True] <= 0.25 and locks[False] > 0.5
-    assert deep[True] < 0.75 * deep[False]               # beyond slip 0.3: 2.3 s and 3.6 s
+    assert deep[True] < 0.75 * deep[False]               # beyond slip 0.3: 2.4 s and 3.7 s
+    assert locks["shipped"] <= locks[True]               # with both: 0 s (2.2 s beyond 0.3)
 
 
 def test_on_ice_the_outright_release_scales_with_the_friction_as_minus_a_does(tmp_path,
@@ -476,6 +484,42 @@ def test_on_ice_the_outright_release_scales_with_the_friction_as_minus_a_does(tm
         u[params] = mfdd / tyre_limited_stop(res.prepared["pv"], [0.1] * 4, sc.v0)["mfdd_mps2"]
         assert res.summary()["stopped"]
     assert u["default"] >= 0.62 and u[str(fixed)] <= 0.56, u
+
+
+def test_a_first_lock_below_20_bar_is_ice_and_is_released_outright(tmp_path, suv_car):
+    # the SUV file on ice from 40 km/h: the pads' contact takes the corner to ~13 bar
+    # against a lock pressure of ~5, and the reduce ramp (a multiple of that 13 bar) left
+    # the wheel locked 0.271 s.  Released outright and with the memory at 0.6 x 13 bar,
+    # no wheel stays locked above 15 km/h for 0.15 s (measured 0.143 s: the first lock
+    # recovers, the longest is a later cycle's).  A dry stop locks its first wheel far above
+    # 20 bar: bit for bit the same with the rule off
+    import dataclasses
+
+    from scenarios import metrics
+    from scenarios.closed_loop import simulate
+    from scenarios.schema import RoadSegment, default_scenario_path, load_scenario
+
+    tyre, car = suv_car
+    base = load_scenario(default_scenario_path())
+    ap = load_abs_params(wheel_radius_m=R_W)
+    assert ap[AP_FIRST_OUTRIGHT] == pytest.approx(20e5)
+    off = str(_edited(tmp_path, "first_release_outright_below_bar", "0.0"))
+
+    def longest_lock(sc):
+        tr = simulate(sc).trace
+        return max(metrics.wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"],
+                                                15 / 3.6) for c in ("FL", "FR", "RL", "RR"))
+
+    ice = dataclasses.replace(base, v0=40 / 3.6, mu_scale=1.0, lmuv=0.15, tyre_file=tyre,
+                              vehicle=car, segments=(RoadSegment(0.0, 0.1, 0.1),),
+                              abs_type="threshold", t_end=12.0)
+    on, before = longest_lock(ice), longest_lock(dataclasses.replace(ice, abs_params=off))
+    assert before > 0.2 and on <= 0.15, (on, before)
+    dry = dataclasses.replace(base, v0=50 / 3.6, mu_scale=1.0, lmuv=0.15,
+                              segments=(RoadSegment(0.0, 1.0, 1.0),), t_end=4.0)
+    a, b = simulate(dry).trace, simulate(dataclasses.replace(dry, abs_params=off)).trace
+    assert np.array_equal(a["vx_mps"], b["vx_mps"]) and np.array_equal(a["p_FL_bar"],
+                                                                        b["p_FL_bar"])
 
 
 if __name__ == "__main__":
