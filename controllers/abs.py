@@ -762,14 +762,14 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
         if ph == PH_REDUCE and ap[AP_RELEASE_DECEL] > 0.0 \
                 and a_w < -ap[AP_RELEASE_DECEL] * f_rel:
             row[S_RELEASE] = max(row[S_RELEASE], 1.0)
-        if row[S_RELEASE] > 1.5:
-            # the first lock's outright release (first_release_outright_below_bar) ends
-            # with the reduction or at release_until_fraction of the remembered lock
-            # pressure: release_until_bar lies above the whole of it
-            if ph != PH_REDUCE or row[S_P_MEAS] <= ap[AP_RELEASE_FRAC] * row[S_P_LOCK]:
-                row[S_RELEASE] = 0.0
-        elif ph != PH_REDUCE or row[S_P_MEAS] <= max(ap[AP_RELEASE_UNTIL] * f_rel,
-                                                     ap[AP_RELEASE_FRAC] * row[S_P_LOCK]):
+        # the release ends with the reduction, or once the pressure is down to
+        # release_until_fraction of the lock pressure and release_until_bar; the first
+        # lock's outright release (first_release_outright_below_bar) to the fraction
+        # alone: release_until_bar lies above the whole of its lock pressure
+        until = ap[AP_RELEASE_FRAC] * row[S_P_LOCK]
+        if row[S_RELEASE] < 1.5:
+            until = max(ap[AP_RELEASE_UNTIL] * f_rel, until)
+        if ph != PH_REDUCE or row[S_P_MEAS] <= until:
             row[S_RELEASE] = 0.0
         if row[S_RELEASE] > 0.5:
             p = 0.0
