@@ -302,47 +302,41 @@ def run_case(args):
     from vehicle.ideal_stop import tyre_limited_stop
 
     name, kmh, mu, tyre, relax, abs_type, *vehicle = args
-    if abs_type == CEILING:
-        sc = scenario(name, kmh, mu, tyre, relax, "slip", *vehicle)
-        res = simulate(dataclasses.replace(sc, abs_enabled=False))
-        pv = res.prepared["pv"]
-        ideal = tyre_limited_stop(pv, [mu * sc.mu_scale] * 4, sc.v0)
-        t, x, v = ceiling_stop(res.trace, pv, mu * sc.mu_scale, sc.v0)
-        mfdd = metrics.mfdd_r13(t, x, v, sc.v0)
-        return {"case": name, "abs": abs_type, "v0_kmh": kmh, "mu": mu,
-                "tyre": Path(tyre).stem, "relaxation_scale": relax,
-                "mfdd": mfdd, "mfdd_ideal": ideal["mfdd_mps2"],
-                "utilisation": mfdd / ideal["mfdd_mps2"],
-                "sd_m": metrics.stopping_distance(t, x, v, sc.t_brake_start),
-                "sd_from_contact_m": float("nan"), "sd_ideal_m": ideal["distance_m"],
-                "t_contact_s": float("nan"), "longest_lock_s": 0.0}
-    known = abs_type == KNOWN
-    sc = scenario(name, kmh, mu, tyre, relax, "slip" if known else abs_type, *vehicle)
+    known, ceiling = abs_type == KNOWN, abs_type == CEILING
+    sc = scenario(name, kmh, mu, tyre, relax, "slip" if known or ceiling else abs_type,
+                  *vehicle)
     if known:
         params, aim = known_peak_params(sc, name)
         sc = dataclasses.replace(sc, abs_params=params)
-    res = simulate(sc)
+    # the ceiling reads the corners' build-up under the full demand: the run without ABS
+    res = simulate(dataclasses.replace(sc, abs_enabled=False) if ceiling else sc)
     if known:
         Path(params).unlink(missing_ok=True)
     tr = res.trace
-    # speed over ground and distance along the path, as the run's summary.json
-    t, x, v = tr["t_s"], metrics.path_length(tr["x_m"], tr["y_m"]), metrics.trace_speed(tr)
     pv = res.prepared["pv"]
     ideal = tyre_limited_stop(pv, [mu * sc.mu_scale] * 4, sc.v0)
+    if ceiling:
+        t, x, v = ceiling_stop(tr, pv, mu * sc.mu_scale, sc.v0)
+        sd_contact, t_contact, lock = float("nan"), float("nan"), 0.0
+    else:
+        # speed over ground and distance along the path, as the run's summary.json
+        t, x, v = (tr["t_s"], metrics.path_length(tr["x_m"], tr["y_m"]),
+                   metrics.trace_speed(tr))
+        # distance from the first brake torque: the actuator's gap closure is not the ABS's
+        tb = sum(np.abs(tr[f"T_brake_{c}_Nm"]) for c in ("FL", "FR", "RL", "RR"))
+        i0 = int(np.argmax(tb > 1.0))
+        sd_contact = float(metrics.stopping_distance(t, x, v, float(t[i0])))
+        t_contact = float(t[i0]) - sc.t_brake_start
+        lock = max(metrics.wheel_lock_intervals(t, tr[f"slip_{c}"], v, 15 / 3.6)
+                   for c in ("FL", "FR", "RL", "RR"))
     mfdd = metrics.mfdd_r13(t, x, v, sc.v0)
     sd = metrics.stopping_distance(t, x, v, sc.t_brake_start)
-    # distance from the first brake torque: the actuator's gap closure is not the ABS's
-    tb = sum(np.abs(tr[f"T_brake_{c}_Nm"]) for c in ("FL", "FR", "RL", "RR"))
-    i0 = int(np.argmax(tb > 1.0))
-    sd_contact = float(metrics.stopping_distance(t, x, v, float(t[i0])))
-    lock = max(metrics.wheel_lock_intervals(t, tr[f"slip_{c}"], v, 15 / 3.6)
-               for c in ("FL", "FR", "RL", "RR"))
     return {"case": name, "abs": abs_type, "v0_kmh": kmh, "mu": mu,
             "tyre": Path(tyre).stem, "relaxation_scale": relax,
             "mfdd": mfdd, "mfdd_ideal": ideal["mfdd_mps2"],
             "utilisation": mfdd / ideal["mfdd_mps2"],
             "sd_m": sd, "sd_from_contact_m": sd_contact, "sd_ideal_m": ideal["distance_m"],
-            "t_contact_s": float(t[i0]) - sc.t_brake_start, "longest_lock_s": lock,
+            "t_contact_s": t_contact, "longest_lock_s": lock,
             **({"aim_slip": aim} if known else {})}
 
 
