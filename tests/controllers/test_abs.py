@@ -495,7 +495,7 @@ def test_a_first_lock_below_20_bar_is_ice_and_is_released_outright(tmp_path, suv
     # 20 bar: bit for bit the same with the rule off
     import dataclasses
 
-    from scenarios import metrics
+    from scenarios.abs_catalogue import longest_lock as lock_of
     from scenarios.closed_loop import simulate
     from scenarios.schema import RoadSegment, default_scenario_path, load_scenario
 
@@ -506,9 +506,7 @@ def test_a_first_lock_below_20_bar_is_ice_and_is_released_outright(tmp_path, suv
     off = str(_edited(tmp_path, "first_release_outright_below_bar", "0.0"))
 
     def longest_lock(sc):
-        tr = simulate(sc).trace
-        return max(metrics.wheel_lock_intervals(tr["t_s"], tr[f"slip_{c}"], tr["vx_mps"],
-                                                15 / 3.6) for c in ("FL", "FR", "RL", "RR"))
+        return lock_of(simulate(sc).trace)          # above 15 km/h, the catalogue's
 
     ice = dataclasses.replace(base, v0=40 / 3.6, mu_scale=1.0, lmuv=0.15, tyre_file=tyre,
                               vehicle=car, segments=(RoadSegment(0.0, 0.1, 0.1),),
