@@ -362,6 +362,20 @@ def check_scheduler_address(address: str, key: str = "--scheduler") -> str:
     return address
 
 
+def check_cluster_options(workers: int | None, scheduler: str | None) -> None:
+    """The cluster options of ``dehb sweep``, ``dehb catalogue`` and ``dehb optimise
+    --objective closed-loop``, checked before anything is written: ``--workers`` an integer
+    in 1 .. :data:`MAX_LOCAL_WORKERS` (0 or a negative count ran as the default, 100000
+    started processes until the machine hung), ``--scheduler`` a Dask address
+    (:func:`check_scheduler_address`).  ``None``: not given."""
+    from dehb_io import require_int_arg
+
+    if workers is not None:
+        require_int_arg(workers, "--workers", 1, MAX_LOCAL_WORKERS, "worker processes")
+    if scheduler is not None:
+        check_scheduler_address(scheduler)
+
+
 @contextmanager
 def dask_client(workers: int | None = None, scheduler: str | None = None):
     """A ``distributed.Client``: on the cluster at ``scheduler`` (``tcp://HOST:PORT``), or

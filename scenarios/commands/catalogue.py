@@ -25,16 +25,10 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from dehb_io import require_int_arg
     from scenarios.abs_catalogue import run_catalogue, write_report
-    from scenarios.sweep import MAX_LOCAL_WORKERS, check_scheduler_address
+    from scenarios.sweep import check_cluster_options
 
-    # the options are checked before anything is written (dehb sweep's bounds: 0 or a
-    # negative count ran as the default, 100000 started processes until the machine hung)
-    if args.workers is not None:
-        require_int_arg(args.workers, "--workers", 1, MAX_LOCAL_WORKERS, "worker processes")
-    if args.scheduler is not None:
-        check_scheduler_address(args.scheduler)
+    check_cluster_options(args.workers, args.scheduler)   # before anything is written
     out = Path(args.out)
     vehicle = None
     if args.vehicle is not None:

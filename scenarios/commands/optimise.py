@@ -198,12 +198,9 @@ def _run_closed_loop(args) -> int:
 
     require_int_arg(args.seed, "--seed", 0, MAX_SEED, "a 32-bit random seed")
     require_int_arg(args.designs, "--designs", 1, MAX_DESIGNS)
-    from scenarios.sweep import MAX_LOCAL_WORKERS, check_scheduler_address
+    from scenarios.sweep import check_cluster_options
 
-    if args.workers is not None:   # the sweep engine's local cluster, as catalogue and sweep
-        require_int_arg(args.workers, "--workers", 1, MAX_LOCAL_WORKERS, "worker processes")
-    if args.scheduler is not None:
-        check_scheduler_address(args.scheduler)   # before anything is written
+    check_cluster_options(args.workers, args.scheduler)   # before anything is written
     rep = run_codesign(load_corner_params(args.params), args.designs, args.seed, args.out,
                        workers=args.workers, scheduler=args.scheduler,
                        progress=not (args.quiet or args.json))

@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import sys
 
-from dehb_io import require_int_arg
-
 
 def add_arguments(p):
     p.add_argument("spec", metavar="SPEC.yaml", help="the sweep spec")
@@ -25,17 +23,13 @@ def add_arguments(p):
 
 def run(args) -> int:
     from scenarios.sweep import (
-        MAX_LOCAL_WORKERS,
         SweepInterrupted,
-        check_scheduler_address,
+        check_cluster_options,
         load_spec,
         run_sweep,
     )
 
-    if args.workers is not None:
-        require_int_arg(args.workers, "--workers", 1, MAX_LOCAL_WORKERS, "worker processes")
-    if args.scheduler is not None:
-        check_scheduler_address(args.scheduler)   # before anything is written
+    check_cluster_options(args.workers, args.scheduler)   # before anything is written
     plan = load_spec(args.spec)          # everything validated before a cluster starts
     try:
         res = run_sweep(plan, args.out, workers=args.workers, scheduler=args.scheduler,

@@ -124,6 +124,16 @@ def test_catalogue_workers_are_range_checked(tmp_path, capsys, n):
     assert not out.exists()
 
 
+def test_sweep_workers_are_range_checked(tmp_path, capsys):
+    # the sweep engine's own bound, checked by the same function as catalogue and optimise
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("base: emergency_130\naxes: {initial_speed_kmh: [50, 80]}\n")
+    out = tmp_path / "s"
+    assert cli.main(["sweep", str(spec), "--out", str(out), "--workers", "0"]) == 2
+    _one_line(capsys, "--workers", "outside 1 .. 256")
+    assert not out.exists()
+
+
 def test_closed_loop_codesign_workers_have_the_sweep_engines_bound(tmp_path, capsys):
     # the same local cluster as catalogue and sweep: one bound (it was 1 .. 1024 here)
     out = tmp_path / "X"
