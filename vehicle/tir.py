@@ -272,8 +272,18 @@ def with_scaling(tyre: TyreParams, **factors: float) -> TyreParams:
                    defaulted_keys=list(tyre.defaulted_keys))
 
 
+def _value_text(text: str) -> str:
+    """The value of a ``KEY = value $comment`` line's right-hand side, without its comment."""
+    return text.split("$", 1)[0].strip()
+
+
+def _text_value(text: str) -> str:
+    """A text value (``'MF_05'``, ``PAC2002``): without its comment and its quotes."""
+    return _value_text(text).strip("'\"").strip()
+
+
 def _parse_value(text: str):
-    text = text.split("$", 1)[0].strip()
+    text = _value_text(text)
     if text.startswith("'") or text.startswith('"'):
         return text.strip("'\"")
     return float(text)
@@ -382,7 +392,7 @@ def read_tir(path) -> TyreParams:
             used_in[key] = (section, n)
             raw[key] = m.group(2)
         elif section == "UNITS" and key in _SI_UNITS:
-            unit = m.group(2).split("$", 1)[0].strip().strip("'\"").lower()
+            unit = _text_value(m.group(2)).lower()
             if unit not in _SI_UNITS[key]:
                 raise InputError(p, f"UNITS.{key}", f"{shown(unit)} is not supported: dehb "
                                  f"reads SI .tir files ({sorted(_SI_UNITS[key])[0]})")
@@ -400,8 +410,8 @@ def read_tir(path) -> TyreParams:
         try:
             v = _parse_value(raw[key])
         except ValueError:
-            text = raw[key].split("$")[0].strip()      # the value, without its comment
-            raise InputError(p, key, f"not a number: {shown(text)}") from None
+            raise InputError(p, key, f"not a number: {shown(_value_text(raw[key]))}"
+                             ) from None
         if not isinstance(v, float) or not math.isfinite(v):
             raise InputError(p, key, f"expected a finite number, got {shown(v)}")
         coeffs[key] = v
@@ -428,7 +438,7 @@ def read_tir(path) -> TyreParams:
             try:
                 coeffs[key] = float(_parse_value(raw[key]))
             except ValueError:
-                raise InputError(p, key, f"not a number: {shown(raw[key].split('$')[0])}"
+                raise InputError(p, key, f"not a number: {shown(_value_text(raw[key]))}"
                                  ) from None
     _check_ranges(coeffs, p, given | set(GEOMETRY_KEYS))
     fnom = coeffs["FNOMIN"]
@@ -446,10 +456,6 @@ def read_tir(path) -> TyreParams:
     if format_note is not None:          # only for a file that is used: errors come first
         note(p, *format_note)
     return TyreParams("mf", coeffs, str(p), ignored, defaulted, (fz_lo, fz_hi))
-
-
-def _text_value(text: str) -> str:
-    return text.split("$", 1)[0].strip().strip("'\"").strip()
 
 
 def _format_note(meta: dict[str, tuple[str, str]], src) -> tuple[str, str] | None:
