@@ -90,12 +90,17 @@ Per ECU cycle and wheel
    dither's steps and the carcass's ringing do not set it off.
 5. **First application**: the driver's demand passes at the actuator's full rate until the
    predicted slip ``lambda + t_pred dlambda/dt`` reaches the target; then the regulator
-   takes over from the pressure reached (no step).  At low speed that hand-over comes at
-   the pads' contact, when the wheel's deceleration spikes, with the slip still far below
-   the target; until the slip (through a slower low-pass that ignores the tyre carcass's
-   ringing) first reaches ``climb_until_fraction`` of the target the reference then climbs
-   as ``d ln p / dt = k ln(lambda_lo / lambda)`` (scale-free on the linear part of the
-   curve: :func:`_climb`), and the step-4 regulator takes over wherever it asks for more.
+   takes over from the pressure reached (no step). Once the pads touch, the reference leads
+   the corner's measured pressure by at most ``first_apply_lead_bar`` times
+   ``1 - lambda_pred / lambda_target`` (and at least one ramp step): far below the target the
+   corner rises at its own pace, and near it the lead, so the corner's speed, falls to one
+   ramp step, so that the corner can turn round at the hand-over. At low speed that
+   hand-over comes at the pads' contact, when the wheel's deceleration spikes, with the slip
+   still far below the target; until the slip (through a slower low-pass that ignores the
+   tyre carcass's ringing) first reaches ``climb_until_fraction`` of the target the
+   reference then climbs as ``d ln p / dt = k ln(lambda_lo / lambda)`` (scale-free on the
+   linear part of the curve: :func:`_climb`), and the step-4 regulator takes over wherever
+   it asks for more.
    Before any peak has been found the climb reads the slip the corner is about to give,
    ``lambda p_ref / p`` (a Smith predictor on the corner's lag), at a faster rate.
    A wheel whose slow slip stays below ``reclimb_below_fraction`` of the centre for
@@ -279,7 +284,8 @@ SP_RELEASE_DECEL = 79    # m/s^2: a wheel past its target decelerating beyond th
 SP_RATE_LEAD = 80        # s: a wheel diving past its command is regulated this far ahead
 SP_FLOOR_DUMP = 81       # 1: the floor asked of a corner that holds more dumps outright
 SP_CLIMB_PRED = 82       # 1/s: climb before any peak, on the slip x reference / pressure
-N_SLIP_PARAMS = 83
+SP_FIRST_LEAD = 83       # Pa: first application, the reference's lead over the corner in contact
+N_SLIP_PARAMS = 84
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -339,6 +345,7 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "slip_rate_lead_ms": (SP_RATE_LEAD, 1e-3, 0.0, 200.0),
     "release_outright_on_floor": (SP_FLOOR_DUMP, 1.0, 0.0, 1.0),
     "climb_predicted_rate_per_s": (SP_CLIMB_PRED, 1.0, 0.0, 200.0),
+    "first_apply_lead_bar": (SP_FIRST_LEAD, 1e5, 0.0, 1000.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -884,10 +891,18 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
             # the first application follows the driver at a bounded gradient: the DEHB's
             # screw-side inertia needs tens of ms to turn a fast rise round
             # (from the pressure the corner has reached: during the gap closure the
-            # reference waits at the contact level instead of running ahead)
-            p = min(p_drv, max(row[S_P_F], sp[SP_P_CONTACT]) + sp[SP_FIRST_RATE] * dt_ecu,
-                    row[S_P_REF] + sp[SP_FIRST_RATE] * dt_ecu)
-            if lam + sp[SP_T_PRED] * lam_dot >= row[S_LAM_CMD]:
+            # reference waits at the contact level instead of running ahead).  Once the
+            # pads touch, the reference may lead the corner by first_apply_lead_bar times
+            # what is left of the way to the target slip (at least one ramp step): the
+            # corner rises at its own pace on the linear part of the curve and slows as
+            # the predicted slip nears the target, so it can turn round at the hand-over
+            lam_pred = lam + sp[SP_T_PRED] * lam_dot
+            step = sp[SP_FIRST_RATE] * dt_ecu
+            lead = step
+            if sp[SP_FIRST_LEAD] > 0.0 and row[S_P_F] >= sp[SP_P_CONTACT]:
+                lead = max(step, sp[SP_FIRST_LEAD] * (1.0 - lam_pred / row[S_LAM_CMD]))
+            p = min(p_drv, max(row[S_P_F], sp[SP_P_CONTACT]) + lead, row[S_P_REF] + step)
+            if lam_pred >= row[S_LAM_CMD]:
                 # take over from the pressure reached, with no step
                 row[S_MODE] = 1.0
                 row[S_DTIME] = 0.0

@@ -230,11 +230,15 @@ def test_stiff_tyre_at_speed_the_search_leaves_its_start_and_finds_the_peak(tmp_
     # shows a slope (0.909).  Since elasticity_target is 0.2 the shipped file has the rule
     # off (0.2 moved nothing); turned on at 0.3 it still climbs: 0.906 against 0.890
     # (both without the friction floor, step 3b, which since lifts the centre from below
-    # and hides the search's own climb: 0.978 with the floor and the rule)
+    # and hides the search's own climb: 0.978 with the floor and the rule), and with the
+    # first application's lead off (first_apply_lead_bar 0: its faster rise lifts both
+    # runs, 0.924 and 0.906, above the 0.90 that tells them apart here)
     tyre, car = suv_car
     text = sa.SLIP_ABS_FILE.read_text().replace("friction_floor_factor: 0.8",
                                                  "friction_floor_factor: 0.0")
+    text = text.replace("first_apply_lead_bar: 80.0", "first_apply_lead_bar: 0.0")
     assert "friction_floor_factor: 0.0" in text and "stiff_elasticity: 0.0" in text
+    assert "first_apply_lead_bar: 0.0" in text
     on = tmp_path / "no_floor.yaml"
     on.write_text(text.replace("stiff_elasticity: 0.0", "stiff_elasticity: 0.3"))
     sc = dataclasses.replace(_scenario(100, 1.0), tyre_file=tyre, vehicle=car,
@@ -308,6 +312,62 @@ def test_first_climb_before_any_peak_reads_the_slip_the_corner_is_about_to_give(
     off[sa.SP_CLIMB_PRED] = 0.0
     row[sa.S_LAM_PAST] = sp[sa.SP_LAM_MAX]
     assert sa._climb(row, 0.02, off, dt) == pytest.approx(expect, rel=1e-12)
+
+
+def _first_application(sp, p_meas_bar, slip0, cycles=40):
+    """The references after ``cycles`` ECU cycles of the first application: every corner
+    holding ``p_meas_bar``, the driver asking 150 bar, wheel 0 at slip ``slip0`` and the
+    others rolling at the car's 25 m/s (no deceleration, so no predicted slip rate)."""
+    r = sp[sa.SP_R_W]
+    omega = np.full(4, 25.0 / r)
+    omega[0] *= 1.0 - slip0
+    st = sa.slip_abs_init(sp, 4)
+    out = np.zeros(4)
+    for _ in range(cycles):
+        sa.slip_abs_step(st, omega, np.full(4, 150e5), 0.0, 0.0, np.full(4, p_meas_bar * 1e5),
+                         sp, 0.005, out, True)
+    assert np.all(st[:4, sa.S_MODE] == 0.0)       # none has handed over
+    return out / 1e5
+
+
+def test_in_contact_the_first_application_leads_the_corner_by_the_way_left_to_the_target():
+    # the reference leads the measured pressure by first_apply_lead_bar x (1 - slip /
+    # target), at least one ramp step (2000 bar/s x 5 ms = 10 bar), once the corner holds
+    # more than first_apply_start_bar; by hand: 30 + 80 = 110 bar at zero slip, 30 + 80 x
+    # (1 - 0.04 / 0.08) = 70 bar at half the 0.08 start, and 30 + 10 bar with no lead
+    sp, _, _, _ = _coded_wheel()
+    lead = sp[sa.SP_FIRST_LEAD] / 1e5
+    target = sp[sa.SP_LAM_INIT]
+    assert (lead, target) == (80.0, 0.08)
+    ref = _first_application(sp, 30.0, 0.04)
+    assert ref[1:] == pytest.approx(30.0 + lead, abs=1e-6)
+    assert ref[0] == pytest.approx(30.0 + lead * (1.0 - 0.04 / target), abs=0.05)
+    # during the pad-gap closure (2 bar measured) it waits one step above the start level
+    assert _first_application(sp, 2.0, 0.04) == pytest.approx(20.0, abs=1e-6)
+    off = sp.copy()
+    off[sa.SP_FIRST_LEAD] = 0.0
+    assert _first_application(off, 30.0, 0.0) == pytest.approx(40.0, abs=1e-6)
+
+
+def test_the_first_applications_lead_shortens_the_catalogues_dry_100_kmh_stop():
+    # the catalogue's stop_dry_100 with and without the lead: 43.96 against 44.93 m
+    # (2026-12-25; the actuator's ceiling on these corners is 41.49 m), no wheel locked
+    from dehb_io import read_yaml
+    from scenarios.abs_catalogue import deep_merge, longest_lock
+    from scenarios.schema import scenario_from_dict
+    path = Path(__file__).resolve().parents[2] / "scenarios" / "catalogue" / "stop_dry_100.yaml"
+    base = read_yaml(path)
+    sc = scenario_from_dict(deep_merge(base, {"abs": {"type": "slip"}}), path)
+    sd = {}
+    for name in ("lead", "off"):
+        prepared = prepare(sc)
+        assert prepared["ap"][sa.SP_FIRST_LEAD] == 80e5     # the shipped slip_abs.yaml
+        if name == "off":
+            prepared["ap"][sa.SP_FIRST_LEAD] = 0.0          # one ramp step, as before
+        res = simulate(sc, prepared=prepared)
+        sd[name] = res.summary()["stopping_distance_m"]
+        assert longest_lock(res.trace) == 0.0
+    assert sd["lead"] < sd["off"] - 0.5
 
 
 def test_the_predicted_first_climb_stops_a_dry_30_kmh_car_shorter_than_locked_wheels(tmp_path):
