@@ -105,12 +105,17 @@ def test_optimise_closed_loop_malformed_scheduler(tmp_path, capsys):
     assert not out.exists()
 
 
-def test_sweep_malformed_scheduler(tmp_path, capsys):
+@pytest.mark.parametrize("option, value, message", [("--scheduler", "nope", "nope"),
+                                                   ("--workers", "0", "outside 1 .. 256")])
+def test_sweep_cluster_options_are_checked_before_anything_is_written(tmp_path, capsys, option,
+                                                                      value, message):
+    # the sweep engine's bound and address form, checked by the same function as catalogue
+    # and optimise (scenarios.sweep.check_cluster_options)
     spec = tmp_path / "spec.yaml"
     spec.write_text("base: emergency_130\naxes: {initial_speed_kmh: [50, 80]}\n")
     out = tmp_path / "s"
-    assert cli.main(["sweep", str(spec), "--out", str(out), "--scheduler", "nope"]) == 2
-    _one_line(capsys, "--scheduler", "nope")
+    assert cli.main(["sweep", str(spec), "--out", str(out), option, value]) == 2
+    _one_line(capsys, option, message)
     assert not out.exists()
 
 
@@ -120,16 +125,6 @@ def test_sweep_malformed_scheduler(tmp_path, capsys):
 def test_catalogue_workers_are_range_checked(tmp_path, capsys, n):
     out = tmp_path / "X"
     assert cli.main(["catalogue", "--subset", "fast", "--out", str(out), "--workers", n]) == 2
-    _one_line(capsys, "--workers", "outside 1 .. 256")
-    assert not out.exists()
-
-
-def test_sweep_workers_are_range_checked(tmp_path, capsys):
-    # the sweep engine's own bound, checked by the same function as catalogue and optimise
-    spec = tmp_path / "spec.yaml"
-    spec.write_text("base: emergency_130\naxes: {initial_speed_kmh: [50, 80]}\n")
-    out = tmp_path / "s"
-    assert cli.main(["sweep", str(spec), "--out", str(out), "--workers", "0"]) == 2
     _one_line(capsys, "--workers", "outside 1 .. 256")
     assert not out.exists()
 
