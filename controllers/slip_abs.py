@@ -93,8 +93,8 @@ Per ECU cycle and wheel
    takes over from the pressure reached (no step). Once the pads touch, the reference leads
    the corner's measured pressure by at most ``first_apply_lead_bar`` times
    ``1 - lambda_pred / lambda_target`` (and at least one ramp step): far below the target the
-   corner rises at its own pace, and near it the lead, so the corner's speed, falls to one
-   ramp step, so that the corner can turn round at the hand-over. At low speed that
+   corner rises at its own pace; near it the lead, and with it the corner's speed, falls to
+   one ramp step, so the corner can turn round at the hand-over. At low speed that
    hand-over comes at the pads' contact, when the wheel's deceleration spikes, with the slip
    still far below the target; until the slip (through a slower low-pass that ignores the
    tyre carcass's ringing) first reaches ``climb_until_fraction`` of the target the
