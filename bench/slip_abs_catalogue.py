@@ -298,6 +298,7 @@ def run_case(args):
     import numpy as np
 
     from scenarios import metrics
+    from scenarios.abs_catalogue import longest_lock
     from scenarios.closed_loop import simulate
     from vehicle.ideal_stop import tyre_limited_stop
 
@@ -327,8 +328,7 @@ def run_case(args):
         i0 = int(np.argmax(tb > 1.0))
         sd_contact = float(metrics.stopping_distance(t, x, v, float(t[i0])))
         t_contact = float(t[i0]) - sc.t_brake_start
-        lock = max(metrics.wheel_lock_intervals(t, tr[f"slip_{c}"], v, 15 / 3.6)
-                   for c in ("FL", "FR", "RL", "RR"))
+        lock = longest_lock(tr)     # R13-H's: above 15 km/h over ground, slip past 0.5
     mfdd = metrics.mfdd_r13(t, x, v, sc.v0)
     sd = metrics.stopping_distance(t, x, v, sc.t_brake_start)
     return {"case": name, "abs": abs_type, "v0_kmh": kmh, "mu": mu,
