@@ -198,7 +198,9 @@ def run_codesign(params: CornerParams, n_designs: int, seed: int, out: str | Pat
         tmp = tempfile.TemporaryDirectory(prefix="dehb-codesign-")
         work = Path(tmp.name)
     else:
-        work = Path(out)
+        # absolute: the candidates' scenarios resolve relative paths against the folder of
+        # codesign.yaml, not the caller's working directory
+        work = Path(out).resolve()
     cand_dir = work / "candidates"
     cand_dir.mkdir(parents=True, exist_ok=True)
     stops = _stop_dicts(STOPS)

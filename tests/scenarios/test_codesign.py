@@ -60,8 +60,12 @@ def test_sampled_designs_are_feasible_and_reproducible():
     assert np.array_equal(X[:, 5], np.round(X[:, 5]))
 
 
-def test_tiny_closed_loop_budget(tmp_path):
-    rep = run_codesign(load_corner_params(), 1, 0, tmp_path, workers=1)
+def test_tiny_closed_loop_budget(tmp_path, monkeypatch):
+    # a relative out folder, as `dehb optimise --out DIR` is mostly given: the candidates'
+    # scenarios must still find their design files (they resolved against the folder of
+    # codesign.yaml once)
+    monkeypatch.chdir(tmp_path.parent)
+    rep = run_codesign(load_corner_params(), 1, 0, tmp_path.name, workers=1)
     tuned = rep["n_designs"] - rep["n_untunable"]
     assert rep["n_designs"] == 2 and rep["n_evaluations"] == 2 * tuned
     ref = rep["reference"]
