@@ -166,14 +166,19 @@ constant        unit    meaning (wheel rows)
 ==============  ======  =========================================================
 
 Estimator row: ``E_V_REF`` (m/s), ``E_AX_F`` (filtered accelerometer, m/s^2),
-``E_STARTED``, ``E_GMA_T`` (s since the front axle was found split).
+``E_STARTED``, ``E_GMA_T`` (s since the front axle was found split), ``E_TURN``,
+``E_YAW_CUT`` (Pa of the split axle's lead taken back by the yaw), ``E_HI`` (1 + the
+front wheel found on the high side; 0: none).
 
 Split adhesion
 --------------
 Once one front wheel is regulated at a reference below ``split_ratio`` of its partner's,
 the partner's reference may exceed it by ``yaw_moment_delay_offset`` plus
 ``yaw_moment_delay_rate`` times the time since (the yaw-moment build-up delay of the
-threshold ECU, Bosch "GMA"), and the rear wheels go select-low (each capped by the
+threshold ECU, Bosch "GMA") less ``yaw_moment_cut`` times the integral of the yaw rate
+toward the high side beyond ``yaw_moment_cut_deadband`` (the yaw-rate sensor: the split
+was found going straight, so any yaw toward the braked side is the split's), and the rear
+wheels go select-low (each capped by the
 reference its partner's own slip asked last cycle, ``S_P_OWN``; the capped wheel's slip
 integral waits).  The yaw-moment bound enters the regulation as the driver's demand does,
 so the slip integral does not wind up against it; on a uniform road the axle is never found
@@ -285,7 +290,9 @@ SP_RATE_LEAD = 80        # s: a wheel diving past its command is regulated this 
 SP_FLOOR_DUMP = 81       # 1: the floor asked of a corner that holds more dumps outright
 SP_CLIMB_PRED = 82       # 1/s: climb before any peak, on the slip x reference / pressure
 SP_FIRST_LEAD = 83       # Pa: first application, the reference's lead over the corner in contact
-N_SLIP_PARAMS = 84
+SP_YAW_GAIN = 84         # Pa/rad: split axle lead taken back per rad of yaw toward the high side
+SP_YAW_DEAD = 85         # rad/s: ... counted beyond this yaw rate
+N_SLIP_PARAMS = 86
 
 _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "cycle_time_ms": (SP_CYCLE_TIME, 1e-3, 0.5, 50.0),
@@ -346,6 +353,8 @@ _SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "release_outright_on_floor": (SP_FLOOR_DUMP, 1.0, 0.0, 1.0),
     "climb_predicted_rate_per_s": (SP_CLIMB_PRED, 1.0, 0.0, 200.0),
     "first_apply_lead_bar": (SP_FIRST_LEAD, 1e5, 0.0, 1000.0),
+    "yaw_moment_cut_bar_per_rad": (SP_YAW_GAIN, 1e5, 0.0, 1e6),
+    "yaw_moment_cut_deadband_deg_per_s": (SP_YAW_DEAD, math.pi / 180.0, 0.0, 90.0),
 }
 
 # ---- state ---------------------------------------------------------------------------------
@@ -390,6 +399,8 @@ E_AX_F = 1
 E_STARTED = 2
 E_GMA_T = 3              # s since the front axle was found split (0: not split)
 E_TURN = 4               # 1: the asymmetry was found in a turn (no yaw-moment delay)
+E_YAW_CUT = 5            # Pa, the split axle lead taken back by the yaw toward the high side
+E_HI = 6                 # 1 + the front wheel found on the high side (0: none)
 
 _V_SLIP_FLOOR = 0.1      # m/s, reference speeds below this are not divided by
 _CLIMB_FLOOR = 0.1      # the climb's ln-slip shortfall is capped at ln 10 (slip near or below 0)
@@ -836,13 +847,30 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
         if est[E_GMA_T] <= 0.0 and state[lo, S_MODE] > 0.5 and p_lo < sp[SP_GMA_RATIO] * p_hi:
             est[E_GMA_T] = dt_ecu
             est[E_TURN] = 1.0 if turning else 0.0
+            est[E_HI] = 2.0 - lo
         elif est[E_GMA_T] > 0.0:
             est[E_GMA_T] += dt_ecu
         if est[E_GMA_T] > 0.0:
             split_found = True
         if est[E_GMA_T] > 0.0 and est[E_TURN] < 0.5:
             gma_side = 1 - lo
-            gma_cap = p_lo + sp[SP_GMA_OFFSET] + sp[SP_GMA_RATE] * est[E_GMA_T]
+            # the car turning toward the side found high faster than the deadband, on a
+            # road the ECU found split while going straight, takes the lead back: the
+            # integral of that yaw rate times yaw_moment_cut (an integral action on the yaw
+            # rate; the lead grows again at the GMA rate once the yaw is within the band).
+            # While a cut holds, the cap stays on the side found high: with the cut at the
+            # whole lead the two references may tie
+            hi = int(est[E_HI]) - 1
+            r_hi = yaw_rate if hi == 0 else -yaw_rate
+            if r_hi > sp[SP_YAW_DEAD]:
+                est[E_YAW_CUT] += sp[SP_YAW_GAIN] * (r_hi - sp[SP_YAW_DEAD]) * dt_ecu
+            est[E_YAW_CUT] = min(est[E_YAW_CUT],
+                                 sp[SP_GMA_OFFSET] + sp[SP_GMA_RATE] * est[E_GMA_T])
+            if est[E_YAW_CUT] > 0.0:
+                gma_side = hi
+                p_lo = state[1 - hi, S_P_REF]
+            gma_cap = p_lo + sp[SP_GMA_OFFSET] + sp[SP_GMA_RATE] * est[E_GMA_T] \
+                - est[E_YAW_CUT]
             # on a split axle the pressures build under the yaw-moment delay, not the
             # first climb (step 5), whose fast rise on the high side the driver must catch
             for j in range(n):

@@ -1,6 +1,9 @@
-# mu-split stop from 100 km/h: dry asphalt under the left wheels, wet ice-like surface under
-# the right ones.  Per-wheel ABS keeps the car braking; it yaws toward the high-friction
-# (left) side.
+# mu-split stop from 100 km/h: dry asphalt under the left wheels, a snow-like surface under
+# the right ones, and no one at the wheel (the steering held straight).  Per-wheel ABS keeps
+# the car braking, and the split yaw moment turns it toward the high-friction (left) side
+# until it spins (README, "A car that spins").  With `driver: {steering: preview}` and
+# `abs: {type: slip}` the car stays straight (README, "Split adhesion above the regulation's
+# 50 km/h"); R13-H's split test with the driver is scenarios/catalogue/split_50.yaml.
 name: mu_split_100
 description: "mu-split stop from 100 km/h: mu 1.0 left, 0.3 right, ABS on"
 vehicle: bev_midsize
