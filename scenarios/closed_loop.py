@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -48,7 +50,7 @@ from scenarios.result import (
     RunMeta,
     trace_columns,
 )
-from scenarios.schema import Scenario
+from scenarios.schema import Scenario, load_scenario, scenario_from_dict
 from vehicle import chassis as ch
 from vehicle import powertrain as pw
 from vehicle.ideal_stop import tyre_peak_slip_per_friction, tyre_relaxation_length
@@ -478,11 +480,16 @@ def _fault_report(sc: Scenario, ss, fs, p_dem, p_alloc, pr, trace) -> list[dict]
     return out
 
 
-def simulate(sc: Scenario, rest_hold: float = 0.2, v_rest: float = 0.01,
-             thermal_state: np.ndarray | None = None,
+def simulate(sc: Scenario | Mapping | str | Path, rest_hold: float = 0.2,
+             v_rest: float = 0.01, thermal_state: np.ndarray | None = None,
              prepared: dict | None = None) -> Result:
-    """Run a validated scenario (:func:`scenarios.load_scenario`,
-    :func:`scenarios.scenario_from_dict`) and return its :class:`~scenarios.result.Result`.
+    """Run a scenario and return its :class:`~scenarios.result.Result`.
+
+    ``sc`` is a validated :class:`~scenarios.schema.Scenario`
+    (:func:`scenarios.load_scenario`, :func:`scenarios.scenario_from_dict`), or what those
+    take: a dict of a scenario file's keys (validated as ``<dict>``), or a shipped
+    scenario's name or a file's path, as ``dehb run`` takes them.  Anything else raises
+    :class:`~dehb_io.InputError`.
 
     The loop stops ``rest_hold`` seconds after the car's speed falls below ``v_rest``
     [m/s] (or at ``sim.t_end_s``).  Same scenario, same numbers, bit for bit.
@@ -494,6 +501,14 @@ def simulate(sc: Scenario, rest_hold: float = 0.2, v_rest: float = 0.01,
     prepares each set once per process); the loop reads its arrays and adds those two
     entries to the dict.
     """
+    if isinstance(sc, Mapping):
+        sc = scenario_from_dict(sc)
+    elif isinstance(sc, (str, Path)):
+        sc = load_scenario(sc)
+    elif not isinstance(sc, Scenario):
+        raise InputError(None, "scenario", "expected a Scenario, a dict of a scenario "
+                         "file's keys, or a scenario name or path, got "
+                         f"{type(sc).__name__}")
     pr = prepare(sc) if prepared is None else prepared
     pv, cp, gains, ap = pr["pv"], pr["cp"], pr["gains"], pr["ap"]
     dt = sc.dt

@@ -27,12 +27,22 @@ def curve_summary(c: dict) -> dict:
 
 
 def tyre_curves(path, fz: float, key: str = "fz") -> tuple[TyreParams, dict, dict]:
-    """``(tyre, curves, summary)`` of the tyre file at vertical load ``fz`` [N], zero
-    camber, road friction 1.  A load outside the tyre's range raises
-    :class:`~dehb_io.InputError` at ``key`` (the caller's name for the load)."""
+    """``(tyre, curves, summary)`` of a tyre at vertical load ``fz`` [N], zero camber, road
+    friction 1.  ``path`` is what ``dehb tyre`` takes: a shipped tyre set's name
+    (``sedan_pac2002``, ``dugoff_dry_asphalt``) or a ``.tir`` / Dugoff ``.yaml`` path
+    (:func:`vehicle.parameters.resolve_tyre`).  A load that is not a finite number inside
+    the tyre's range raises :class:`~dehb_io.InputError` at ``key`` (the caller's name for
+    the load)."""
+    from vehicle.parameters import resolve_tyre, tyre_file
+
+    path = tyre_file(resolve_tyre(str(path))[1])
+    try:
+        fz = float(fz)
+    except (TypeError, ValueError):
+        raise InputError(path, key, f"not a number: {fz!r}") from None
     tyre = load_tyre(path)
     lo, hi = tyre.fz_range
-    if not lo <= fz <= hi:
+    if not lo <= fz <= hi:   # NaN too
         raise InputError(path, key, f"{fz:g} N is outside the tyre's load range "
                          f"{lo:g} .. {hi:g} N (FZMIN .. FZMAX, or 0.05 .. 2.5 FNOMIN where "
                          "the file gives none)")

@@ -140,6 +140,20 @@ def test_same_inputs_give_the_same_numbers_bit_for_bit(abs_run):
         assert np.array_equal(v, again.trace[k]), k
 
 
+def test_simulate_takes_a_name_a_path_or_a_dict_as_dehb_run_and_simulate_many_do(abs_run):
+    # the same stop, whichever way it is named: the shipped name, the file, a dict of keys
+    from dehb_io import InputError
+
+    for ref in ("emergency_130", SCENARIO_DIR / "emergency_130.yaml",
+                {"base": "emergency_130"}):
+        other = simulate(ref)
+        assert np.array_equal(other.trace["x_m"], abs_run.trace["x_m"]), ref
+    with pytest.raises(InputError, match="expected a Scenario"):
+        simulate(130.0)
+    with pytest.raises(InputError, match="initial_speed_kmh"):
+        simulate({"base": "emergency_130", "initial_speed_kmh": float("nan")})
+
+
 def test_a_deceleration_demand_gives_that_deceleration_without_abs_action():
     # gentle_stop_100: 3 m/s^2 demanded through the brake gains (open loop): the car's
     # MFDD lands within 10 % of it (drag and rolling resistance add, pad-disc torque and

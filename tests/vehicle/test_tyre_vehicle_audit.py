@@ -70,6 +70,15 @@ def test_every_shipped_tyre_set_resolves_by_name(name):
     model, ref = resolve_tyre(name)
     assert (model, ref) == (TYRE_SETS[name][0], name)
     assert tyre_file(ref) == TYRE_SETS[name][1]
+    # the Python API of `dehb tyre` takes the same names as the command, and gives the
+    # curves of the file the name stands for
+    from vehicle.tyre_curves import tyre_curves
+
+    by_name = tyre_curves(name, 3000.0)[2]
+    assert by_name == tyre_curves(TYRE_SETS[name][1], 3000.0)[2]
+    assert by_name["peak_braking_Fx_N"] < -1000.0       # a braking peak of ~1 g at 3 kN
+    with pytest.raises(InputError, match="outside the tyre's load range"):
+        tyre_curves(name, float("nan"))
 
 
 def test_a_folder_and_a_missing_name_are_named_as_such(tmp_path):
