@@ -339,10 +339,13 @@ MAX_LOCAL_WORKERS = 256
 
 
 def check_scheduler_address(address: str, key: str = "--scheduler") -> str:
-    """``address`` if Dask can dial it (``tcp://HOST:PORT``, or another of distributed's
-    schemes), else one :class:`InputError` naming ``key``.  Only the form is checked (no
-    connection: an unreachable scheduler is reported when :func:`dask_client` dials it),
-    so a command calls this before it writes anything."""
+    """``address`` if it is a ``tcp://HOST:PORT`` Dask address, else one
+    :class:`InputError` naming ``key``.  Only the form is checked (no connection: an
+    unreachable scheduler is reported when :func:`dask_client` dials it), so a command
+    calls this before it writes anything.  distributed's other schemes are refused:
+    ``tls://`` needs a security context and ``ucx://`` its package, which the commands do not
+    pass, and ``inproc://`` is a scheduler inside another process's memory (each failed
+    with a traceback deep in distributed)."""
     from distributed.comm.addressing import parse_address, parse_host_port
     from distributed.comm.registry import get_backend
 
@@ -350,12 +353,13 @@ def check_scheduler_address(address: str, key: str = "--scheduler") -> str:
     try:
         scheme, loc = parse_address(address)
         get_backend(scheme)           # an unknown scheme (http://) raises ValueError
-        if scheme in ("tcp", "tls"):
-            host, port = parse_host_port(loc)
-            if not host:
-                raise ValueError("no host")
-            if not 1 <= int(port) <= 65535:
-                raise ValueError(f"port {port} is outside 1 .. 65535")
+        if scheme != "tcp":
+            raise ValueError(f"the {scheme}:// scheme is not supported")
+        host, port = parse_host_port(loc)
+        if not host:
+            raise ValueError("no host")
+        if not 1 <= int(port) <= 65535:
+            raise ValueError(f"port {port} is outside 1 .. 65535")
     except (ValueError, TypeError) as exc:
         raise InputError(None, key, f"{shown(address)} is not a scheduler address "
                          f"({' '.join(str(exc).split())}); {expected}") from None

@@ -105,8 +105,12 @@ def test_optimise_closed_loop_malformed_scheduler(tmp_path, capsys):
     assert not out.exists()
 
 
-@pytest.mark.parametrize("option, value, message", [("--scheduler", "nope", "nope"),
-                                                   ("--workers", "0", "outside 1 .. 256")])
+@pytest.mark.parametrize("option, value, message", [
+    ("--scheduler", "nope", "nope"), ("--workers", "0", "outside 1 .. 256"),
+    # distributed's other schemes failed with a traceback deep in distributed
+    ("--scheduler", "inproc://x", "inproc:// scheme is not supported"),
+    ("--scheduler", "tls://localhost:1", "tls:// scheme is not supported"),
+    ("--scheduler", "ucx://localhost:1", "ucx:// scheme is not supported")])
 def test_sweep_cluster_options_are_checked_before_anything_is_written(tmp_path, capsys, option,
                                                                       value, message):
     # the sweep engine's bound and address form, checked by the same function as catalogue
