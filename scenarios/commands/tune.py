@@ -5,6 +5,8 @@ gain and phase margins at 20, 80 and 150 bar (apply and release) and in phase A
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from actuator.params import CORNER_FILE, load_corner_params
 from controllers.pid import PID_FILE
 from controllers.tuning import (
@@ -37,6 +39,16 @@ def run(args) -> int:
         raise InputError(None, "--cycle", f"{args.cycle!r} s is outside 1e-5 .. 0.1 s")
     if args.write and args.check:
         raise InputError(None, "--write", "cannot be combined with --check")
+    if args.write:
+        # the gains file must not replace one of the files it is computed from (a rule,
+        # corner or design file given as --write was overwritten, and read no more)
+        target = Path(args.write).resolve()
+        inputs = [("--rule", args.rule), ("--params", args.params)] \
+            + [("--design", d) for d in args.design or ()]
+        for key, ref in inputs:
+            if Path(ref).resolve() == target:
+                raise InputError(None, "--write", f"{args.write} is also the {key} input; "
+                                 "write the gains to another file")
     rule = load_tuning_rule(args.rule)
     report = tune_report(args.design or DEFAULT_DESIGNS, load_corner_params(args.params),
                          args.cycle, check=args.check, rule=rule)

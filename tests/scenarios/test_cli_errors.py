@@ -32,6 +32,22 @@ def test_tune_write_to_a_folder_is_refused_before_tuning(tmp_path, capsys):
     _one_line(capsys, "--write", "is a folder")
 
 
+@pytest.mark.parametrize("key, name, shipped", [
+    ("--rule", "rule.yaml", "controllers/params/tuning.yaml"),
+    ("--params", "corner.yaml", "actuator/params/corner.yaml")])
+def test_tune_write_onto_one_of_its_inputs_is_refused_and_the_input_kept(tmp_path, capsys,
+                                                                        key, name, shipped):
+    # --write onto the rule (or corner) file it reads replaced that input with a gains file
+    from pathlib import Path
+
+    f = tmp_path / name
+    text = (Path(__file__).parents[2] / shipped).read_text()
+    f.write_text(text)
+    assert cli.main(["tune", "--design", "optimised", key, str(f), "--write", str(f)]) == 2
+    _one_line(capsys, "--write", f"is also the {key} input")
+    assert f.read_text() == text
+
+
 @pytest.mark.parametrize("args, key", [
     (["--seed", "-1"], "--seed"), (["--pop", "100000000"], "--pop"), (["--pop", "7"], "--pop"),
     (["--stall", "-5"], "--stall"), (["--generations", "0"], "--generations"),
