@@ -38,7 +38,8 @@ but the run rejected.  A bug (any other exception) stops the sweep; the finished
 
 - ``parts/part-NNNNNN.parquet``: the rows as their chunks finish (each file atomic), so an
   interrupted sweep keeps them and ``resume=True`` runs only the runs they lack;
-- ``sweep.json``: the spec and a fingerprint of every run's scenario (resume checks it);
+- ``sweep.json``: the spec and a fingerprint of every run's scenario and of the parameter files
+  the runs read (resume checks it);
 - ``results.parquet`` and ``results.csv``: every row sorted by run id (column ``run``, the
   axes by their dotted paths, the metrics, ``status``); the same spec gives the same bytes
   whether it ran in one go, was interrupted and resumed, or ran on another cluster;
@@ -49,6 +50,7 @@ but the run rejected.  A bug (any other exception) stops the sweep; the finished
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import dataclasses
 import functools
@@ -216,11 +218,39 @@ class SweepPlan:
         return {a: _axis_type([r.values[a] for r in self.runs]) for a in self.axes}
 
     def fingerprint(self) -> str:
-        """A hash of every run's scenario: resume refuses a plan that is not the same."""
+        """A hash of every run's scenario and of the content of every parameter file the
+        runs can read: resume refuses a plan that is not the same.  A scenario names its
+        vehicle, tyre, designs, gains and ECU sets by path or by shipped name, so the hash
+        covers each file a run names by path and every shipped parameter file (the
+        defaults are read from there too): a vehicle file edited between an interrupted
+        sweep and its resume would otherwise mix rows of two cars."""
         h = hashlib.sha256()
+        files: set[Path] = set(_shipped_parameter_files())
         for r in self.runs:
             h.update(repr((r.run_id, r.values, r.scenario)).encode())
+            files.update(_named_files(r.scenario))
+        for f in sorted(files):
+            h.update(str(f).encode())
+            h.update(hashlib.sha256(f.read_bytes()).digest())
         return h.hexdigest()
+
+
+def _shipped_parameter_files() -> list[Path]:
+    root = Path(__file__).resolve().parents[1]
+    return [f for d in ("actuator/params", "controllers/params", "vehicle/params")
+            for f in (root / d).rglob("*") if f.is_file()]
+
+
+def _named_files(sc) -> list[Path]:
+    """The files a scenario names by path (its string fields, and the strings in its
+    tuples: the four designs)."""
+    out = []
+    for fld in dataclasses.fields(sc):
+        v = getattr(sc, fld.name)
+        for x in (v if isinstance(v, tuple) else (v,)):
+            if isinstance(x, str) and os.path.isabs(x) and os.path.isfile(x):
+                out.append(Path(x))
+    return out
 
 
 # ------------------------------------------------- the adapters to the scenario layer
@@ -774,17 +804,32 @@ class _Parts:
         self.dir = out / "parts"
         self.plan = plan
         self.schema = table_schema(plan)
-        self.seq = 1 + max((int(p.stem.split("-")[1]) for p in self.dir.glob("part-*.parquet")),
-                           default=-1)
+        self.seq = 1 + max((int(p.stem[5:]) for p in self._files()), default=-1)
+
+    def _files(self) -> list[Path]:
+        """The part files, in order: ``part-`` and six or more digits (the names
+        :meth:`write` gives; anything else in the folder is not a part)."""
+        return sorted(p for p in self.dir.glob("part-*.parquet")
+                      if re.fullmatch(r"part-\d{6,}", p.stem))
 
     def existing(self):
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        files = sorted(self.dir.glob("part-*.parquet"))
+        files = self._files()
         if not files:
             return rows_table(self.plan, [], self.schema)
-        return pa.concat_tables([pq.read_table(f, schema=self.schema) for f in files])
+        tables = []
+        for f in files:
+            try:
+                tables.append(pq.read_table(f, schema=self.schema))
+            except (OSError, ValueError, pa.ArrowException) as exc:
+                # parts are written whole (a temporary renamed), so this one was damaged
+                # or put there from elsewhere: name it, and how to go on
+                raise InputError(f, None, "not a part of this sweep ("
+                                 f"{' '.join(str(exc).split())[:120]}); delete it and "
+                                 "--resume runs its runs again") from None
+        return pa.concat_tables(tables)
 
     def write(self, rows: list[tuple[int, dict]]) -> None:
         atomic_write_bytes(self.dir / f"part-{self.seq:06d}.parquet",
@@ -835,22 +880,19 @@ def run_sweep(spec: str | Path | SweepPlan, out: str | Path, *, workers: int | N
         except json.JSONDecodeError:
             raise InputError(rec_path, None, "malformed JSON") from None
         if old.get("fingerprint") != record["fingerprint"]:
-            raise InputError(out, "--resume", "the sweep there was started from another spec "
-                             "or base scenario (its runs differ); use another --out")
+            raise InputError(out, "--resume", "the sweep there was started from another spec, "
+                             "base scenario or parameter file (its runs differ); use another "
+                             "--out")
     elif (rec_path.is_file() or (out / "parts").is_dir()) and not resume:
         raise InputError(out, "--out", "holds a sweep already: --resume finishes it, or "
                          "choose another folder")
-    (out / "parts").mkdir(parents=True, exist_ok=True)
-    atomic_write_text(rec_path, json_text(record, indent=2) + "\n")
 
     parts = _Parts(out, plan)
     done = set(parts.existing().column("run").to_pylist())
     todo = [(r.run_id, r.scenario) for r in plan.runs if r.run_id not in done]
     trace_dir = out / "traces" if plan.spec.keep_traces else None
-    if trace_dir is not None:
-        trace_dir.mkdir(exist_ok=True)
     n_done = len(done)
-    bar = _progress_bar(len(plan.runs), n_done) if progress and todo else None
+    bar = None
 
     def on_rows(rows):
         nonlocal n_done
@@ -860,13 +902,20 @@ def run_sweep(spec: str | Path | SweepPlan, out: str | Path, *, workers: int | N
             bar.update(len(rows))
 
     try:
-        if todo:
-            _import_loop()
-            if client is not None:
+        with contextlib.ExitStack() as stack:
+            if todo:
+                _import_loop()
+                if client is None:
+                    # the cluster first: a scheduler that cannot be reached leaves nothing
+                    # behind, so the corrected command is not refused as a second sweep
+                    client = stack.enter_context(dask_client(workers, scheduler))
+            (out / "parts").mkdir(parents=True, exist_ok=True)
+            atomic_write_text(rec_path, json_text(record, indent=2) + "\n")
+            if trace_dir is not None:
+                trace_dir.mkdir(exist_ok=True)
+            if todo:
+                bar = _progress_bar(len(plan.runs), n_done) if progress else None
                 execute(todo, client, on_rows, trace_dir, chunk_size)
-            else:
-                with dask_client(workers, scheduler) as c:
-                    execute(todo, c, on_rows, trace_dir, chunk_size)
     except KeyboardInterrupt:
         raise SweepInterrupted(out, n_done, len(plan.runs)) from None
     finally:

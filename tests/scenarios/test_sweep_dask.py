@@ -224,3 +224,46 @@ def test_interrupted_and_resumed_sweep_gives_the_uninterrupted_table(sweep_dir, 
     assert main(["sweep", str(other), "--out", str(out), "--resume"]) == 2
     err = capsys.readouterr().err
     assert "started from another spec" in err and len(err.strip().splitlines()) == 1
+
+
+def test_resume_checks_the_files_the_runs_read_and_names_a_damaged_part(tmp_path, capsys):
+    # An audit's three cases:
+    # - a vehicle file edited between an interrupted sweep and its resume mixed rows of two
+    #   cars without a word (the fingerprint held the file's path, not its content);
+    # - a damaged part file ended the resume in a pyarrow traceback;
+    # - a scheduler that could not be reached left sweep.json and parts/ behind, so the
+    #   corrected command was refused as a second sweep.
+    from vehicle.parameters import vehicle_path
+
+    car = tmp_path / "car.yaml"
+    text = vehicle_path("bev_midsize").read_text()
+    assert "mass_kg: 2200.0" in text
+    car.write_text(text)
+    (tmp_path / "base.yaml").write_text(f"name: fp\nbase: {BASE}\nvehicle: car.yaml\n"
+                                        "initial_speed_kmh: 30\nsim: {t_end_s: 2.0}\n")
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("base: base.yaml\naxes:\n  initial_speed_kmh: [20, 25, 30]\n")
+    out = tmp_path / "o"
+
+    missed = tmp_path / "unreachable"
+    assert main(["sweep", str(spec), "--out", str(missed), "--scheduler",
+                 "tcp://127.0.0.1:1", "--no-progress"]) == 2
+    assert "--scheduler" in capsys.readouterr().err
+    assert not missed.exists() or not any(missed.iterdir())
+
+    assert main(["sweep", str(spec), "--out", str(out), "--workers", "1",
+                 "--no-progress"]) == 0
+    capsys.readouterr()
+    junk = out / "parts" / "part-999999.parquet"
+    junk.write_bytes(b"junk!")
+    assert main(["sweep", str(spec), "--out", str(out), "--resume", "--workers", "1",
+                 "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and str(junk) in err and "delete it" in err
+    junk.unlink()
+
+    car.write_text(text.replace("mass_kg: 2200.0", "mass_kg: 3500.0"))
+    assert main(["sweep", str(spec), "--out", str(out), "--resume", "--workers", "1",
+                 "--no-progress"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "started from another spec" in err
