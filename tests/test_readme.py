@@ -34,12 +34,14 @@ def test_readme_names_a_python_function_for_every_command_and_each_exists():
     from scenarios.cli import COMMANDS
 
     text = README.read_text()
-    block = text[text.index("| command | Python |"):]
+    block = text[text.index("| command | Python: compute | Python: write"):]
     block = block[:block.index("\n\n")]
     rows = {}
     for line in block.splitlines()[2:]:
-        cmd, py = (c.strip() for c in line.strip("|").split("|"))
-        rows[cmd.strip("`").split()[1]] = re.findall(r"`([\w.]+)`", py)
+        cmd, compute, write = (c.strip() for c in line.strip("|").split("|"))
+        # every name in backticks, called (`f(...)`) or not (`f`)
+        rows[cmd.strip("`").split()[1]] = re.findall(r"`([\w.]+)(?:\(|`)",
+                                                     compute + " " + write)
     assert set(rows) == set(COMMANDS)
     for cmd, names in rows.items():
         assert names, cmd
