@@ -627,9 +627,10 @@ def shipped_scenarios() -> dict[str, Path]:
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file (keys: :class:`ScenarioFile`); a bare name
-    without suffix that is not a file is a shipped scenario (``emergency_130``)."""
+    without suffix that is not a file is a shipped scenario (``emergency_130``), also where
+    a folder of that name is in the way (``dehb run emergency_130 --out .`` writes one)."""
     p = Path(path)
-    if not p.suffix and not p.exists() and shipped_scenario(str(path)):
+    if not p.suffix and not p.is_file() and shipped_scenario(str(path)):
         p = shipped_scenario(str(path))
     return _validate(read_yaml(p), p, p.parent, p.stem, (p.resolve(),))
 

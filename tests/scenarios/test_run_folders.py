@@ -100,3 +100,14 @@ def test_the_end_time_ceiling_covers_the_slowest_stop_and_friction_is_bounded(tm
     with pytest.raises(InputError) as exc:
         load_scenario(f)
     assert exc.value.key == "road.segments[0].mu_left" and "0.01" in exc.value.message
+
+
+def test_a_shipped_name_still_runs_beside_the_folder_its_first_run_wrote(tmp_path,
+                                                                        monkeypatch):
+    # `dehb run emergency_130 --out .` writes ./emergency_130/; the second call read that
+    # folder as the scenario ("is a folder, not a file")
+    monkeypatch.chdir(tmp_path)
+    for _ in range(2):
+        assert cli.main(["run", "emergency_130", "--out", ".", "--no-plots"]) == 0
+    assert (tmp_path / "emergency_130" / "summary.json").is_file()
+    assert load_scenario("emergency_130").name == "emergency_130"
