@@ -40,7 +40,15 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from dehb_io import InputError, not_a_file, read_yaml, referenced_by, require_mapping, shown
+from dehb_io import (
+    InputError,
+    not_a_file,
+    read_yaml,
+    referenced,
+    referenced_by,
+    require_mapping,
+    shown,
+)
 from vehicle.chassis import DT_MAX
 from vehicle.parameters import resolve_tyre
 
@@ -605,7 +613,10 @@ def _with_bases(data, src, folder: Path, chain: tuple[Path, ...]) -> dict:
     if path in chain:
         names = " -> ".join(p.name for p in (*chain, path))
         raise InputError(src, "base", f"the bases form a cycle: {names}")
-    raw = _with_bases(read_yaml(path), path, path.parent, (*chain, path))
+    with referenced(src, "base"):      # a base that is not YAML, or not a mapping
+        text = read_yaml(path)
+        require_mapping(text, path)
+    raw = _with_bases(text, path, path.parent, (*chain, path))
     raw = _absolute_refs({k: v for k, v in raw.items() if k not in _OWN_KEYS}, path.parent)
     own = {k: v for k, v in data.items() if k != "base"}
     return deep_merge(raw, own)

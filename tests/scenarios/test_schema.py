@@ -96,3 +96,18 @@ def test_outputs_flags_must_be_booleans(tmp_path):
     with pytest.raises(InputError) as exc:
         load_scenario(f)
     assert exc.value.key == "outputs.plots"
+
+
+@pytest.mark.parametrize("base_text, what", [("a: [\n", "malformed YAML"),
+                                             ("", "expected a mapping"),
+                                             ("- 1\n", "expected a mapping, got list")])
+def test_a_base_that_is_not_a_scenario_mapping_names_the_file_pointing_to_it(tmp_path,
+                                                                            base_text, what):
+    # the base's own error named the base alone; the scenario the user ran went unsaid
+    (tmp_path / "b.yaml").write_text(base_text)
+    (tmp_path / "s.yaml").write_text("base: b.yaml\n")
+    with pytest.raises(InputError) as exc:
+        load_scenario(tmp_path / "s.yaml")
+    line = str(exc.value)
+    assert line.startswith(str(tmp_path / "b.yaml")) and what in line
+    assert line.endswith(f"(referenced by {tmp_path / 's.yaml'}: base)")
