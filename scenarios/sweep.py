@@ -578,8 +578,14 @@ def _resolve_value(value, spec_dir: Path):
     return value
 
 
-def _axis_error(axis: str, err: InputError, src: Path) -> InputError:
-    """The schema's error on the base with one axis value set, in the spec's terms."""
+def _axis_error(axis: str, err: InputError, src: Path, base: Path) -> InputError:
+    """The schema's error on the base with one axis value set, in the spec's terms.  An
+    error in a file the value names (a vehicle, tyre or design file) names that file; the
+    "referenced by" of the base it was set into is dropped, as the base never names it."""
+    if err.source is not None and err.source not in (str(base), "<dict>"):
+        message = re.sub(r" \(referenced by [^()]*\)$", "", err.message)
+        inner = f"{err.key}: {message}" if err.key else message
+        return InputError(src, f"axes.{axis}", f"{err.source}: {inner}")
     msg = f"{err.key}: {err.message}" if err.key and err.key != axis else err.message
     return InputError(src, f"axes.{axis}", msg)
 
@@ -660,7 +666,7 @@ def load_spec(path: str | Path) -> SweepPlan:
 
                     named_sets(sc)
             except InputError as exc:
-                raise _axis_error(name, exc, src) from None
+                raise _axis_error(name, exc, src, base_path) from None
 
     value_rows = _sample(spec, src)
     if len(value_rows) > MAX_RUNS:

@@ -147,6 +147,23 @@ def test_file_values_are_relative_to_the_spec(tmp_path):
     assert plan.runs[0].scenario.designs == (str(tmp_path / "designs" / "mine.yaml"),) * 4
 
 
+def test_a_bad_file_given_as_an_axis_value_is_the_file_named(tmp_path):
+    # the vehicle file's error named neither that file nor the axis's value, and blamed the
+    # base scenario ("referenced by emergency_130.yaml: vehicle"), which never names it
+    from vehicle.parameters import vehicle_path
+
+    text = vehicle_path("bev_midsize").read_text()
+    assert "mass_kg: 2200.0" in text
+    heavy = tmp_path / "heavy.yaml"
+    heavy.write_text(text.replace("mass_kg: 2200.0", "mass_kg: 2200000.0"))
+    spec = _spec(tmp_path, "axes:\n  vehicle: [bev_midsize, heavy.yaml]\n")
+    with pytest.raises(InputError) as exc:
+        load_spec(spec)
+    line = str(exc.value)
+    assert line.startswith(f"{spec}: axes.vehicle: {heavy}: mass_kg: ")
+    assert "referenced by" not in line
+
+
 def test_the_fields_a_prepared_set_is_shared_across_do_not_change_it():
     import dataclasses
     import pickle
