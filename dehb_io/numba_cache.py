@@ -15,7 +15,8 @@ The folder, first that applies:
    (a value that already ends in ``dehb-<hash>``, inherited by a child process, is kept);
 2. ``<root>/.numba_cache/dehb-<hash>``, ``<root>`` the folder holding the packages (the
    repository, or ``site-packages`` when installed), if it is writable;
-3. ``$XDG_CACHE_HOME/dehb/numba/dehb-<hash>`` (default ``~/.cache``).
+3. ``$XDG_CACHE_HOME/dehb/numba/dehb-<hash>`` (default ``~/.cache``), if it is writable;
+4. ``<tmp>/dehb-numba-<uid>/dehb-<hash>``, the system's temporary folder.
 
 :func:`configure` runs when this module is imported, which each package's
 ``__init__`` does first, before any of its ``@njit(cache=True)`` kernels is defined
@@ -29,6 +30,7 @@ from __future__ import annotations
 import hashlib
 import os
 import sys
+import tempfile
 from importlib import metadata
 from pathlib import Path
 
@@ -72,7 +74,13 @@ def cache_dir(key: str | None = None) -> Path:
     if _writable(local):
         return local
     xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(xdg) / "dehb" / "numba" / name
+    home = Path(xdg) / "dehb" / "numba" / name
+    if _writable(home):
+        return home
+    # neither the install nor the home folder is writable (another user's install, a
+    # read-only home): numba raised "cannot cache function" at import.  A folder of this
+    # user's own in the temporary directory
+    return Path(tempfile.gettempdir()) / f"dehb-numba-{os.getuid()}" / name
 
 
 def configure() -> Path:

@@ -36,6 +36,22 @@ def test_a_user_numba_cache_dir_is_nested_once_and_an_inherited_one_kept(monkeyp
     assert nc.cache_dir("abc") == d
 
 
+def test_with_no_writable_install_or_home_the_cache_goes_to_the_temporary_folder(
+        monkeypatch, tmp_path):
+    # another user's read-only install and a read-only home: numba raised "cannot cache
+    # function" at import.  A file stands in for each unwritable parent (mkdir fails)
+    import tempfile
+
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr(nc, "ROOT", blocker / "install")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocker / "home"))
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "tmp"))
+    d = nc.cache_dir("abc")
+    assert d == tmp_path / "tmp" / f"dehb-numba-{os.getuid()}" / "dehb-abc"
+
+
 def test_numba_uses_the_keyed_folder_and_import_deletes_nothing(tmp_path):
     # a fresh interpreter: importing the packages configures numba before any kernel and
     # leaves other versions' cache files alone (another worker may be using them)
