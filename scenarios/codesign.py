@@ -39,6 +39,7 @@ by ``dehb size --design FILE``).  Same arguments, same bytes.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import csv
 import io
@@ -193,19 +194,24 @@ def run_codesign(params: CornerParams, n_designs: int, seed: int, out: str | Pat
     crossovers = reference_crossovers()
     rule = load_tuning_rule()
     top = _pid_top()
+    stack = contextlib.ExitStack()
+    if client is None:
+        # the cluster first: a scheduler that cannot be reached leaves nothing behind in
+        # the out folder
+        client = stack.enter_context(dask_client(workers, scheduler))
     tmp = None
-    if out is None:
-        tmp = tempfile.TemporaryDirectory(prefix="dehb-codesign-")
-        work = Path(tmp.name)
-    else:
-        # absolute: the candidates' scenarios resolve relative paths against the folder of
-        # codesign.yaml, not the caller's working directory
-        work = Path(out).resolve()
-    cand_dir = work / "candidates"
-    cand_dir.mkdir(parents=True, exist_ok=True)
-    stops = _stop_dicts(STOPS)
     scen, owners, status = [], [], {}
     try:
+        if out is None:
+            tmp = tempfile.TemporaryDirectory(prefix="dehb-codesign-")
+            work = Path(tmp.name)
+        else:
+            # absolute: the candidates' scenarios resolve relative paths against the folder
+            # of codesign.yaml, not the caller's working directory
+            work = Path(out).resolve()
+        cand_dir = work / "candidates"
+        cand_dir.mkdir(parents=True, exist_ok=True)
+        stops = _stop_dicts(STOPS)
         for d in designs:
             g = tune_at_crossovers(d, params, crossovers, dt=float(top["cycle_s"]),
                                    rule=rule)
@@ -225,14 +231,10 @@ def run_codesign(params: CornerParams, n_designs: int, seed: int, out: str | Pat
                 owners.append((d.name, stop))
         rows = []
         if scen:
-            if client is None:
-                with dask_client(workers, scheduler) as c:
-                    rows = simulate_many(scen, c, source=SCENARIO_DIR / "codesign.yaml",
-                                         progress=progress, extract=stop_row)
-            else:
-                rows = simulate_many(scen, client, source=SCENARIO_DIR / "codesign.yaml",
-                                     progress=progress, extract=stop_row)
+            rows = simulate_many(scen, client, source=SCENARIO_DIR / "codesign.yaml",
+                                 progress=progress, extract=stop_row)
     finally:
+        stack.close()
         if tmp is not None:
             tmp.cleanup()
     per: dict[str, dict] = {}

@@ -143,3 +143,14 @@ def test_a_supervisor_alarm_on_a_healthy_corner_is_reported_as_a_false_alarm(mon
     assert len(row["false_alarms"]) == len(alarms)
     assert row["false_alarms"][0].startswith(
         f"{alarms[0]['corner']} {alarms[0]['detected_kind']} at ")
+
+
+def test_an_unreachable_scheduler_leaves_no_candidates_behind(tmp_path):
+    # the candidates were written before the cluster was dialled: the corrected command
+    # then found a half-made out folder
+    from dehb_io import InputError
+
+    out = tmp_path / "cl"
+    with pytest.raises(InputError, match="cannot reach"):
+        run_codesign(load_corner_params(), 1, 0, out, scheduler="tcp://127.0.0.1:1")
+    assert not out.exists()
