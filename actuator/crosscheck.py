@@ -229,7 +229,13 @@ def write_crosscheck_figures(cc: CrossCheck, out_dir) -> list[Path]:
 def crosscheck_report(design: Design, params: CornerParams, *, hold_s: float = 2.0,
                       attribute: bool = False) -> tuple[CrossCheck, dict]:
     """:func:`cross_check` and the JSON object of ``dehb crosscheck`` (its summary, plus
-    :func:`attribute_deviations` when ``attribute``)."""
+    :func:`attribute_deviations` when ``attribute``).  ``hold_s`` [s]: how long each
+    pressure level is held after its step, (0, 20] (else :class:`~dehb_io.InputError`, as
+    ``dehb crosscheck --hold``)."""
+    from dehb_io import InputError, require_number
+
+    if not require_number(hold_s, None, "hold_s", 0.0, 20.0) > 0.0:
+        raise InputError(None, "hold_s", "must be above 0 s")
     cc = cross_check(design, params, hold_s=hold_s)
     report = dict(cc.summary)
     if attribute:

@@ -258,6 +258,12 @@ def run_ga(params: CornerParams, seed: int, *, pop: int = PAPER_POP, generations
     design so far with ``interrupted=True``.  ``progress=None`` shows a tqdm bar on stderr
     only when it is a terminal.
     """
+    from dehb_io import require_number
+
+    require_number(seed, None, "seed", 0, 2**32 - 1, integer=True)
+    require_number(generations, None, "generations", 1, 100_000, integer=True)
+    require_number(stall, None, "stall", 1, 100_000, integer=True)
+    require_number(p_mutation, None, "p_mutation", 0.0, 1.0)
     if pop < 2 or pop % 2:
         raise ValueError("pop must be an even number >= 2")
     if not 0 <= elite < pop:
@@ -331,6 +337,11 @@ def run_de(params: CornerParams, seed: int, *, ranges: dict | None = None,
     :data:`~actuator.motor.BLDC_TURNS_BOUNDS`; same cost, ranges and constraints."""
     from scipy.optimize import differential_evolution
 
+    from dehb_io import require_number
+
+    require_number(seed, None, "seed", 0, 2**32 - 1, integer=True)
+    require_number(maxiter, None, "maxiter", 1, 100_000, integer=True)
+    require_number(popsize, None, "popsize", 1, 100_000, integer=True)
     ranges = load_normalisation() if ranges is None else ranges
     history: list[float] = []
     best: list[np.ndarray] = []

@@ -122,7 +122,12 @@ def plot_sweep(sw: Sweep, title: str = ""):
 def write_sensitivity(base: Design, params: CornerParams, out_dir: str | Path,
                       n: int = 101) -> list[Path]:
     """Sweep every variable and write ``sensitivity_<var>.png`` and ``sensitivity.csv``
-    into ``out_dir`` (atomic writes).  Returns the paths written."""
+    into ``out_dir`` (atomic writes).  ``n``: points per sweep, 2 .. 10001 (else
+    :class:`~dehb_io.InputError`, as ``dehb sensitivity --points``).  Returns the paths
+    written."""
+    from dehb_io import require_number
+
+    require_number(n, None, "n", 2, 10001, integer=True)
     out_dir = Path(out_dir)
     sweeps = sweep_all(base, params, n)
     paths = []

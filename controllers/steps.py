@@ -62,9 +62,15 @@ def pressure_steps(params: CornerParams, gains_file, designs=DESIGNS, levels=LEV
                    t_end: float = 1.0, dt: float = 1e-4) -> tuple[dict, dict]:
     """Every design's step to every level: ``({(design, level): CornerResult}, report)``,
     the report being the ``steps.json`` object (metrics per design and level, holding
-    power at the highest level)."""
+    power at the highest level).  ``levels``: pressure steps [bar]; ``t_end``: the length of
+    each step response [s], 0.3 .. 10; ``dt``: the corner's integration step [s], 1e-6 ..
+    1e-3 (else :class:`~dehb_io.InputError`, as ``dehb steps --t-end / --dt``)."""
     from actuator.params import get_design
     from controllers.pid import load_pid_gains
+    from dehb_io import require_number
+
+    require_number(t_end, None, "t_end", 0.3, 10.0)
+    require_number(dt, None, "dt", 1e-6, 1e-3)
 
     results, report = {}, {"levels_bar": list(levels), "designs": {}}
     for name in designs:

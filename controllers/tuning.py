@@ -383,8 +383,13 @@ def tune_report(designs=DEFAULT_DESIGNS, params: CornerParams | None = None,
                 cycle: float = 1e-3, check: str | Path | None = None,
                 rule: TuningRule | None = None) -> dict:
     """Tune each design (names or design files), or with ``check`` (a gains file) report
-    the margins of the gains stored there instead; the JSON object of ``dehb tune``."""
+    the margins of the gains stored there instead; the JSON object of ``dehb tune``.
+    ``cycle``: the controllers' sampling period [s], 1e-5 .. 0.1 (else
+    :class:`~dehb_io.InputError`, as ``dehb tune --cycle``)."""
     from actuator.params import load_corner_params
+    from dehb_io import require_number
+
+    require_number(cycle, None, "cycle", 1e-5, 0.1)
 
     params = params or load_corner_params()
     rule = rule or load_tuning_rule()

@@ -64,7 +64,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from dehb_io import atomic_write_text, read_yaml
+from dehb_io import InputError, atomic_write_text, read_yaml, shown
 from scenarios.metrics import trace_speed
 from scenarios.schema import SCENARIO_DIR
 from vehicle.ideal_stop import tyre_limited_stop
@@ -334,8 +334,13 @@ def run_catalogue(out: Path, abs_type: str | None = None, workers: int | None = 
     from contextlib import nullcontext
 
     from dehb_io import check_run_folder, run_folder
-    from scenarios.sweep import dask_client
+    from scenarios.sweep import check_cluster_options, dask_client
 
+    if subset not in ("all", "fast"):
+        raise InputError(None, "subset", f"expected all or fast, got {shown(subset)}")
+    if abs_type not in (None, "threshold", "slip"):
+        raise InputError(None, "abs_type", f"expected threshold or slip, got {shown(abs_type)}")
+    check_cluster_options(workers, scheduler)
     out = Path(out)
     scen_dir = check_run_folder(out, "scenarios")   # not a user's plain file: before any run
     workers = workers or max(os.cpu_count() or 1, 1)

@@ -56,7 +56,7 @@ from actuator.params import DESIGN_VARIABLES, CornerParams, Design, get_design
 from actuator.sizing import constraint_margins, size
 from controllers.pid import PID_FILE
 from controllers.tuning import load_tuning_rule, tune_at_crossovers
-from dehb_io import InputError, atomic_write_text, read_yaml
+from dehb_io import InputError, atomic_write_text, read_yaml, require_number
 
 SCENARIO_DIR = Path(__file__).resolve().parent
 #: the two stops every candidate drives (issue 14: the 130 km/h stop and a low-mu stop)
@@ -185,6 +185,7 @@ def run_codesign(params: CornerParams, n_designs: int, seed: int, out: str | Pat
 
     if not 1 <= n_designs <= MAX_DESIGNS:
         raise InputError(None, "--designs", f"need 1 .. {MAX_DESIGNS}, got {n_designs}")
+    require_number(seed, None, "seed", 0, 2**32 - 1, integer=True)
     X = sample_designs(n_designs, seed, params)
     ref = get_design(REFERENCE)
     designs = [replace(ref, name="c000000")] + [_design(f"c{i + 1:06d}", x)

@@ -27,10 +27,16 @@ REACCEL_MPS2 = 3.5
 def fade_series(sc: Scenario, n_stops: int = 10, reaccel_mps2: float = REACCEL_MPS2,
                 progress=None) -> dict:
     """Run the series (module docstring); returns a dict with ``stops`` (one row per stop),
-    ``first_vs_last`` and ``heat_balance``.  ``sc`` must have ``thermal`` enabled."""
+    ``first_vs_last`` and ``heat_balance``.  ``sc`` runs with ``thermal`` enabled whether
+    its file enables it or not.  ``n_stops``: 1 .. 100; ``reaccel_mps2`` [m/s^2]: (0, 20],
+    else :class:`~dehb_io.InputError` (the bounds of ``dehb fade --stops / --reaccel``)."""
     from dataclasses import replace
 
-    from dehb_io import NullBecause
+    from dehb_io import InputError, NullBecause, require_number
+
+    require_number(n_stops, None, "n_stops", 1, 100, integer=True)
+    if not require_number(reaccel_mps2, None, "reaccel_mps2", 0.0, 20.0) > 0.0:
+        raise InputError(None, "reaccel_mps2", "must be above 0 m/s^2")
     from scenarios import simulate
     from scenarios.result import summarise
 
