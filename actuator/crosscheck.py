@@ -27,6 +27,7 @@ from actuator.reference import (
     simulate_reference,
 )
 from actuator.sizing import closure_history, closure_profile, size
+from dehb_io import one_set
 
 DEVIATION_DEFINITION = "(framework - reference) / reference, as the paper's 7.6 % and 7.7 %"
 
@@ -218,6 +219,7 @@ def crosscheck_figures(cc: CrossCheck) -> dict:
     return figs
 
 
+@one_set()   # the files of one call land together, or none of them
 def write_crosscheck_figures(cc: CrossCheck, out_dir) -> list[Path]:
     """:func:`crosscheck_figures` as PNG files in ``out_dir``."""
     from dehb_io import atomic_savefig

@@ -62,7 +62,15 @@ import numpy as np
 from actuator.params import BOUNDS, DESIGN_VARIABLES, CornerParams, Design
 from actuator.sizing import constraint_margins, size
 from actuator.sizing_report import sizing_report
-from dehb_io import InputError, check_keys, json_text, read_yaml, require_mapping, require_number
+from dehb_io import (
+    InputError,
+    check_keys,
+    json_text,
+    one_set,
+    read_yaml,
+    require_mapping,
+    require_number,
+)
 
 NORMALISATION_FILE = Path(__file__).resolve().parent / "params" / "normalisation.yaml"
 
@@ -421,6 +429,7 @@ def convergence_figure(results: list[OptimiseResult]):
     return fig
 
 
+@one_set()   # the files of one call land together, or none of them
 def write_optimiser_outputs(out: Path, results: list[OptimiseResult], reports: list[dict]):
     """``convergence.png``, ``best_design.yaml`` (accepted by ``dehb size --design FILE``)
     and ``result.json`` of optimiser runs (the first result is the one written as YAML)."""

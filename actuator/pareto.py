@@ -78,7 +78,15 @@ import numpy as np
 from actuator.optimise import INTEGER, LOWER, UPPER, _progress, as_design_arrays
 from actuator.params import DESIGN_VARIABLES, CornerParams, Design
 from actuator.sizing import constraint_margins, size
-from dehb_io import InputError, check_keys, json_text, read_yaml, require_mapping, require_number
+from dehb_io import (
+    InputError,
+    check_keys,
+    json_text,
+    one_set,
+    read_yaml,
+    require_mapping,
+    require_number,
+)
 
 PARETO_FILE = Path(__file__).resolve().parent / "params" / "pareto.yaml"
 
@@ -665,6 +673,7 @@ def summary(result: ParetoResult, points: dict[str, dict] | None = None) -> dict
     return rep
 
 
+@one_set()   # the files of one call land together, or none of them
 def write_pareto_outputs(out_dir, result: ParetoResult, points: dict, report: dict) -> list:
     """``pareto.csv``, ``pareto.png``, ``hypervolume.png`` and ``pareto.json`` (the
     :func:`summary`) of one NSGA-II run in ``out_dir``."""

@@ -23,7 +23,7 @@ import numpy as np
 
 from actuator.params import BOUNDS, DESIGN_VARIABLES, CornerParams, Design
 from actuator.sizing import size
-from dehb_io import atomic_savefig, atomic_write_text
+from dehb_io import atomic_savefig, atomic_write_text, one_set
 
 #: outputs of Fig. 3-5, panel order (a)-(d): key -> label
 OUTPUTS: dict[str, str] = {
@@ -119,6 +119,7 @@ def plot_sweep(sw: Sweep, title: str = ""):
     return fig
 
 
+@one_set()   # the files of one call land together, or none of them
 def write_sensitivity(base: Design, params: CornerParams, out_dir: str | Path,
                       n: int = 101) -> list[Path]:
     """Sweep every variable and write ``sensitivity_<var>.png`` and ``sensitivity.csv``

@@ -11,7 +11,7 @@ import numpy as np
 
 from actuator.params import CornerParams, Design
 from actuator.sizing import closure_history, closure_profile, constraint_margins, constraints, size
-from dehb_io import atomic_savefig, atomic_write_text
+from dehb_io import atomic_savefig, atomic_write_text, one_set
 
 
 def _num(v):
@@ -65,6 +65,7 @@ def closure_figure(design: Design, history: dict):
     return fig
 
 
+@one_set()   # the files of one call land together, or none of them
 def write_closure(out_dir, design: Design, params: CornerParams,
                   closure: str = "paper") -> list[Path]:
     """The framework's gap-closure history as ``closure.csv`` and ``closure.png`` in

@@ -8,7 +8,7 @@ import numpy as np
 from actuator.corner import CornerResult, simulate_corner
 from actuator.params import CornerParams, Design
 from controllers.pid import CascadePID, PIDGains
-from dehb_io import json_text
+from dehb_io import json_text, one_set
 
 LEVELS_BAR = (20.0, 100.0, 150.0)
 HOLD_WINDOW_S = 0.2
@@ -114,6 +114,7 @@ def step_figures(results: dict) -> dict:
     return figs
 
 
+@one_set()   # the files of one call land together, or none of them
 def write_steps(out_dir, results: dict, report: dict) -> list:
     """The figures of :func:`step_figures` as PNG and the report as ``steps.json``."""
     from pathlib import Path

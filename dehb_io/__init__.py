@@ -55,11 +55,12 @@ from dehb_io.writing import (
     check_out_file,
     ensure_out_dir,
     new_file_mode,
+    one_set,
 )
 
 __all__ = [
     "MAX_INPUT_BYTES", "MAX_SHOWN", "MAX_YAML_DEPTH", "MAX_YAML_NODES", "InputError",
-    "NullBecause", "atomic_savefig", "atomic_write_bytes", "atomic_write_text",
+    "NullBecause", "one_set", "atomic_savefig", "atomic_write_bytes", "atomic_write_text",
     "check_keys", "check_out_dir", "check_out_file", "check_run_folder", "ensure_out_dir",
     "json_safe", "json_text", "new_file_mode", "not_a_file", "note", "read_json",
     "read_text", "read_yaml", "referenced", "referenced_by", "require_int_arg",

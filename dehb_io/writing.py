@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
 from pathlib import Path
@@ -88,6 +89,35 @@ def ensure_out_dir(path: str | os.PathLike, key: str = "--out") -> Path:
     return p
 
 
+#: inside :func:`one_set`: the (temporary, final) names whose renames wait for its end
+_STAGED: list[list[tuple[str, Path]]] = []
+
+
+@contextlib.contextmanager
+def one_set():
+    """Inside the block, atomic writes keep their temporary names; the renames run when it
+    ends, one after the other (microseconds), so a command that writes several files (a
+    figure and its JSON, a sweep of plots) leaves either the earlier set or the new one,
+    not a mix of the two when it is interrupted.  On an exception (Ctrl-C too) the
+    temporaries are removed and every earlier file is as it was."""
+    staged: list[tuple[str, Path]] = []
+    _STAGED.append(staged)
+    try:
+        yield
+    except BaseException:
+        _STAGED.pop()
+        for tmp, _ in staged:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
+        raise
+    _STAGED.pop()
+    for tmp, dest in staged:
+        if _STAGED:                       # nested: the outer set renames
+            _STAGED[-1].append((tmp, dest))
+        else:
+            os.replace(tmp, dest)
+
+
 def _atomic(path: str | os.PathLike, write) -> Path:
     dest = Path(path)
     if dest.parent != Path("."):
@@ -99,7 +129,10 @@ def _atomic(path: str | os.PathLike, write) -> Path:
         os.fchmod(fd, new_file_mode())
         with os.fdopen(fd, "wb") as fh:
             write(fh)
-        os.replace(tmp, dest)
+        if _STAGED:
+            _STAGED[-1].append((tmp, dest))
+        else:
+            os.replace(tmp, dest)
     except BaseException:
         try:
             os.unlink(tmp)

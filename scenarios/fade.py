@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from actuator import thermal as thm
-from dehb_io import json_text, referenced
+from dehb_io import json_text, one_set, referenced
 from scenarios.schema import Scenario
 
 REACCEL_MPS2 = 3.5
@@ -131,6 +131,7 @@ def fade_figure(rep: dict):
     return fig
 
 
+@one_set()   # the files of one call land together, or none of them
 def write_fade_outputs(out_dir, rep: dict) -> list:
     """``fade.json``, ``fade.csv`` (one row a stop) and ``fade.png`` of a fade series."""
     from pathlib import Path

@@ -6,7 +6,15 @@ from pathlib import Path
 
 import numpy as np
 
-from dehb_io import InputError, check_keys, json_text, read_yaml, require_mapping, require_number
+from dehb_io import (
+    InputError,
+    check_keys,
+    json_text,
+    one_set,
+    read_yaml,
+    require_mapping,
+    require_number,
+)
 from vehicle import chassis as ch
 from vehicle.sim import VehicleResult, simulate
 from vehicle.tyre import tyre_forces
@@ -111,6 +119,7 @@ def run_demo(vehicle="bev_midsize", tyre="mf", demo_file=DEMO_FILE) -> dict:
             for name, tb in d["cases"].items()}
 
 
+@one_set()   # the files of one call land together, or none of them
 def write_demo(out_dir, vehicle="bev_midsize", tyre="mf", demo_file=DEMO_FILE) -> dict:
     """What ``dehb vehicle-demo`` writes: ``stop_<case>.png`` per case and
     ``vehicle_demo_summary.json`` in ``out_dir``; returns ``{case: summary}``."""

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dehb_io import InputError, atomic_savefig, atomic_write_text, json_text
+from dehb_io import InputError, atomic_savefig, atomic_write_text, json_text, one_set
 from vehicle.tir import TyreParams, load_tyre
 from vehicle.tyre import pure_slip_curves
 
@@ -82,6 +82,7 @@ def curves_figure(c: dict, tyre: TyreParams, fz: float):
     return fig
 
 
+@one_set()   # the files of one call land together, or none of them
 def write_tyre_curves(out_dir, c: dict, tyre: TyreParams, fz: float) -> list[Path]:
     """``tyre_Fx_kappa_Fy_alpha.png`` and ``tyre_curves.json`` in ``out_dir``."""
     out = Path(out_dir)

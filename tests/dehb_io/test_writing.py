@@ -75,3 +75,46 @@ def test_out_folder_checks_create_nothing(tmp_path):
     assert not (tmp_path / "new").exists()
     with pytest.raises(InputError, match="is a folder"):
         check_out_file(tmp_path, "--write")
+
+
+def test_one_set_lands_every_file_of_a_call_or_none(tmp_path):
+    # `dehb steps` interrupted half-way left two new plots beside three old files: each
+    # file atomic, the set not
+    from dehb_io import atomic_write_text, one_set
+
+    for name in ("a.txt", "b.txt"):
+        (tmp_path / name).write_text("old")
+    with pytest.raises(KeyboardInterrupt), one_set():
+        atomic_write_text(tmp_path / "a.txt", "new")
+        assert (tmp_path / "a.txt").read_text() == "old"      # staged, not yet renamed
+        raise KeyboardInterrupt
+    assert [p.read_text() for p in sorted(tmp_path.iterdir())] == ["old", "old"]
+    with one_set():
+        atomic_write_text(tmp_path / "a.txt", "new")
+        with one_set():                                        # nested: the outer renames
+            atomic_write_text(tmp_path / "b.txt", "new")
+        assert (tmp_path / "b.txt").read_text() == "old"
+    assert [p.read_text() for p in sorted(tmp_path.iterdir())] == ["new", "new"]
+
+
+def test_an_interrupted_steps_command_keeps_the_earlier_set_whole(tmp_path, monkeypatch):
+    import dehb_io
+    from scenarios import cli
+
+    out = tmp_path / "st"
+    assert cli.main(["steps", "--out", str(out), "--t-end", "0.3"]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert len(before) >= 3
+    calls = {"n": 0}
+    real = dehb_io.atomic_savefig
+
+    def flaky(fig, path, **kw):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt
+        return real(fig, path, **kw)
+
+    monkeypatch.setattr(dehb_io, "atomic_savefig", flaky)   # write_steps imports it late
+    assert cli.main(["steps", "--out", str(out), "--t-end", "0.5"]) == 130   # Ctrl-C
+    assert calls["n"] == 2
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
