@@ -47,15 +47,27 @@ _BaseLoader = getattr(yaml, "CSafeLoader", None) or yaml.SafeLoader
 
 
 class _Loader(_BaseLoader):
-    """The safe loader (libyaml where available) that also reads ``1e-6`` and ``3.0e4``
-    as floats (YAML 1.1 wants a dot in the mantissa, which engineers rarely write)."""
+    """The safe loader (libyaml where available) with YAML 1.2's core scalars instead of
+    YAML 1.1's: ``true`` / ``false`` are the booleans (``yes``, ``no``, ``on``, ``off`` stay
+    strings), integers are decimal without leading zeros, and floats are read also without
+    a dot in the mantissa (``1e-6``, ``3.0e4``: YAML 1.1 wants the dot, which engineers
+    rarely write).  YAML 1.1 read ``1:30`` as 90 (base 60), ``036`` as 30 (octal), ``1_0``
+    as 10 and ``on`` as true: a scenario ran at 90 km/h from a typo.  Those are now
+    strings, which the schema refuses where it wants a number, naming the key."""
 
 
+_TAG_BOOL, _TAG_INT, _TAG_FLOAT = (f"tag:yaml.org,2002:{t}" for t in ("bool", "int", "float"))
+_Loader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (_TAG_BOOL, _TAG_INT, _TAG_FLOAT)]
+    for first, resolvers in _BaseLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver(_TAG_BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
+                              list("tTfF"))
+_Loader.add_implicit_resolver(_TAG_INT, re.compile(r"^[-+]?(?:0|[1-9][0-9]*)$"),
+                              list("-+0123456789"))
 _Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-    |\.[0-9_]+(?:[eE][-+][0-9]+)?
+    _TAG_FLOAT,
+    re.compile(r"""^(?:[-+]?(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?
+    |[-+]?[0-9]+[eE][-+]?[0-9]+
     |[-+]?\.(?:inf|Inf|INF)
     |\.(?:nan|NaN|NAN))$""", re.X),
     list("-+0123456789."),

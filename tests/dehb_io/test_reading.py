@@ -32,6 +32,26 @@ def test_exponent_floats_without_a_dot_are_floats(tmp_path):
                                                                       "c": 5}
 
 
+@pytest.mark.parametrize("text, value", [
+    ("1:30", "1:30"), ("036", "036"), ("1_0", "1_0"), ("on", "on"), ("yes", "yes"),
+    ("00", "00"), ("true", True), ("False", False), ("0", 0), ("-12", -12), ("+3", 3),
+    (".5", 0.5), ("1.", 1.0), ("-2.5e3", -2500.0)])
+def test_scalars_are_read_as_yaml_1_2_core_says(tmp_path, text, value):
+    # YAML 1.1 read 1:30 as 90 (base 60), 036 as 30 (octal), 1_0 as 10 and on as true: a
+    # scenario with `initial_speed_kmh: 1:30` ran at 90 km/h
+    got = read_yaml(_yaml(tmp_path, f"a: {text}\n"))["a"]
+    assert got == value and type(got) is type(value)
+
+
+def test_a_sexagesimal_speed_is_refused_naming_the_key(tmp_path):
+    from scenarios.schema import load_scenario
+
+    f = _yaml(tmp_path, "base: emergency_130\ninitial_speed_kmh: 1:30\n", "s.yaml")
+    with pytest.raises(InputError) as exc:
+        load_scenario(f)
+    assert exc.value.key == "initial_speed_kmh" and "1:30" in exc.value.message
+
+
 def test_duplicate_key_is_named_by_its_path_and_both_lines(tmp_path):
     f = _yaml(tmp_path, "driver:\n  p_demand_bar: 150\n  p_demand_bar: 10\n")
     with pytest.raises(InputError) as exc:
