@@ -58,11 +58,11 @@ def fade_series(sc: Scenario, n_stops: int = 10, reaccel_mps2: float = REACCEL_M
         if not s["stopped"] or s["mfdd_mps2"] is None or isinstance(s["mfdd_mps2"], NullBecause):
             from dehb_io import InputError
 
-            raise InputError(sc.source, "sim.t_end_s", f"stop {k + 1} of the fade series did "
-                             f"not come to rest ({s['stopping_distance_m'].reason}"
-                             if not s["stopped"] else
-                             f"stop {k + 1} gives no MFDD ({s['mfdd_mps2'].reason}"
-                             "); every stop of a fade series must reach standstill")
+            # the run's end (sim.t_end_s) or too little brake demand: the scenario's, no key
+            what = (f"did not come to rest ({s['stopping_distance_m'].reason})"
+                    if not s["stopped"] else f"gives no MFDD ({s['mfdd_mps2'].reason})")
+            raise InputError(sc.source, None, f"stop {k + 1} of the fade series {what}; every "
+                             "stop of a fade series must reach standstill within sim.t_end_s")
         rows.append({
             "stop": k + 1,
             "T_disc_front_start_C": float(start[0, thm.T_D] - thm.KELVIN),

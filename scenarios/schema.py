@@ -640,9 +640,14 @@ def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file (keys: :class:`ScenarioFile`); a bare name
     without suffix that is not a file is a shipped scenario (``emergency_130``), also where
     a folder of that name is in the way (``dehb run emergency_130 --out .`` writes one)."""
+    if str(path) == "":
+        raise InputError(None, "scenario", "an empty name: give a scenario file or name")
     p = Path(path)
     if not p.suffix and not p.is_file() and shipped_scenario(str(path)):
         p = shipped_scenario(str(path))
+    elif not p.suffix and not p.exists():
+        raise InputError(path, None, "no such file, nor a shipped scenario (dehb list names "
+                         "them; names are case-sensitive)")
     return _validate(read_yaml(p), p, p.parent, p.stem, (p.resolve(),))
 
 

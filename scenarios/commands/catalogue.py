@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from dehb_io import InputError
+
 
 def add_arguments(p):
     p.add_argument("--abs", dest="abs_type", default=None, choices=("threshold", "slip"),
@@ -34,7 +36,12 @@ def run(args) -> int:
     if args.vehicle is not None:
         from vehicle.parameters import load_vehicle, vehicle_path
 
-        load_vehicle(args.vehicle)  # a bad set is one line and exit 2, before any run
+        try:   # a bad set is one line and exit 2, before any run
+            load_vehicle(args.vehicle)
+        except InputError as exc:
+            if exc.key != "vehicle":
+                raise
+            raise InputError(exc.source, "--vehicle", exc.message) from None
         path = vehicle_path(args.vehicle)
         # a file by its absolute path: the run files are written into OUT/scenarios
         vehicle = (str(path.resolve()) if Path(args.vehicle).suffix in (".yaml", ".yml")

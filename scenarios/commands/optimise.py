@@ -116,7 +116,7 @@ def run(args) -> int:
     if not 0.0 <= args.p_mutation <= 1.0:
         raise InputError(None, "--p-mutation", "must be in [0, 1]")
     if not 0 <= args.elite < args.pop:
-        raise InputError(None, "--elite", "must be in [0, pop)")
+        raise InputError(None, "--elite", f"{args.elite} must be in [0, --pop) = [0, {args.pop})")
     method = "both" if args.de else args.method
     params = load_corner_params(args.params)
     ranges = load_normalisation(args.normalisation)

@@ -173,3 +173,17 @@ def test_compare_of_two_sound_runs_writes_valid_json(tmp_path, capsys):
     assert cli.main(["compare", str(a), str(b), "--out", str(tmp_path / "c")]) == 0
     json.loads((tmp_path / "c" / "compare.json").read_text(),
                parse_constant=lambda c: pytest.fail(c))
+
+
+@pytest.mark.parametrize("argv, key, words", [
+    (["run", "EMERGENCY_130"], "EMERGENCY_130", "nor a shipped scenario"),
+    (["run", ""], "scenario", "an empty name"),
+    (["catalogue", "--vehicle", "nope", "--subset", "fast"], "--vehicle", "unknown vehicle"),
+    (["optimise", "--method", "de", "--pop", "2"], "--elite", "[0, --pop) = [0, 2)"),
+])
+def test_messages_name_what_the_user_gave(tmp_path, capsys, argv, key, words):
+    # an audit's cases: a mistyped name said only "no such file", the catalogue named its
+    # yaml key for a command-line option, --elite was blamed without the --pop it is held to
+    assert cli.main([*argv, "--out", str(tmp_path / "o")]) == 2
+    _one_line(capsys, key, words)
+    assert not (tmp_path / "o").exists()
