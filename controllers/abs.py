@@ -240,7 +240,9 @@ AP_FRIC_FULL = 43        # g: ... and is the file's value from this friction up
 AP_FRIC_DECAY = 44       # g/s: the held friction falls at most this fast
 AP_REL_FRIC = 45         # 1: the outright release's trigger and end scale as -a does
 AP_FIRST_OUTRIGHT = 46   # Pa: a first lock below this measured pressure is released outright
-N_ABS_PARAMS = 47
+AP_YAW_GAIN = 47         # Pa/rad: split axle lead taken back per rad of yaw toward the high side
+AP_YAW_DEAD = 48         # rad/s: ... counted beyond this yaw rate
+N_ABS_PARAMS = 49
 
 _DEEP_FLOOR_S = 0.08      # s deep in slip at p_min before the floor gives way to p_min_deep
 
@@ -293,6 +295,8 @@ _ABS_SCHEMA: dict[str, tuple[int, float, float, float]] = {
     "threshold_friction_floor_g": (AP_FRIC_FLOOR, 1.0, 0.02, 1.5),
     "threshold_friction_full_g": (AP_FRIC_FULL, 1.0, 0.02, 1.5),
     "threshold_friction_decay_g_per_s": (AP_FRIC_DECAY, 1.0, 0.0, 100.0),
+    "yaw_moment_cut_bar_per_rad": (AP_YAW_GAIN, 1e5, 0.0, 1e6),
+    "yaw_moment_cut_deadband_deg_per_s": (AP_YAW_DEAD, math.pi / 180.0, 0.0, 90.0),
 }
 
 # Why each range (abs.yaml's value and reasoning are beside it there): the range is what
@@ -331,6 +335,8 @@ _ABS_WHY: dict[str, str] = {
     "yaw_moment_delay_offset_bar": "0-200 bar of front pressure difference",
     "yaw_moment_delay_rate_bar_per_s": "0 = no yaw-moment delay; up to an instant build",
     "split_ratio": "a lock-pressure ratio, 0-1",
+    "yaw_moment_cut_bar_per_rad": "0 = no cut; up to 10 bar per mrad of yaw",
+    "yaw_moment_cut_deadband_deg_per_s": "a yaw rate of 0-90 deg/s",
     "slip_filter_ms": "0 = none; beyond 100 ms the slip lags the lock",
     "p_min_deep_slip_bar": "pads kept on the disc: a few bar or less",
     "first_apply_lead_rel": "0 = a fixed lead; up to 10 times the pressure already held",
@@ -372,6 +378,8 @@ E_ACTIVE_TIME = 3
 E_AX_FILT = 4            # low-passed accelerometer reading, m/s^2
 E_GMA_TIME = 5           # s, time since the front axle was found split (-1: not split)
 E_MU_HOLD = 6            # g, the friction the car has shown, peak-held (scales -a)
+E_YAW_CUT = 7            # Pa, the split axle's lead taken back by the yaw toward the high side
+E_GMA_HI = 8             # 1 + the front wheel found on the high side (0: none)
 N_ABS_STATE = 16
 
 PH_OFF = 0
@@ -493,7 +501,8 @@ def _lock_detected(row, p, ap):
 
 
 @njit(cache=True)
-def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, enabled):
+def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, enabled,
+             yaw_rate=0.0):
     """One ECU cycle: wheel speeds in, pressure references out.
 
     Allocates nothing, so it can run inside the simulation's numba loop.
@@ -519,6 +528,9 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
         Written with the pressure reference per corner [Pa], ``0 <= p_ref <= p_driver``.
     enabled : bool
         False: pass the driver demand through (the no-ABS car); the estimator still runs.
+    yaw_rate : float
+        Yaw-rate sensor [rad/s], positive turning left: on a split front axle a yaw toward
+        the high side takes the yaw-moment delay's lead back (0: a car without one).
     """
     n = state.shape[0] - 1
     est = state[n]
@@ -782,7 +794,7 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
     if any_active:
         est[E_ACTIVE_TIME] += dt_ecu
     if n == 4 and control:
-        _yaw_moment_delay(state, est, ap, dt_ecu, p_ref_out)
+        _yaw_moment_delay(state, est, ap, dt_ecu, p_ref_out, yaw_rate)
         # rear axle select-low (Bosch standard): the rear wheels carry the car's side
         # force, so on a mu-split both follow the wheel nearer to locking
         if ap[AP_REAR_SELECT_LOW] > 0.5:
@@ -792,7 +804,7 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
 
 
 @njit(cache=True)
-def _yaw_moment_delay(state, est, ap, dt_ecu, p_ref_out):
+def _yaw_moment_delay(state, est, ap, dt_ecu, p_ref_out, yaw_rate):
     """Yaw-moment build-up delay on the front axle (wheel order FL, FR, RL, RR).
 
     The axle counts as split once one front wheel has locked at a pressure below
@@ -801,7 +813,10 @@ def _yaw_moment_delay(state, est, ap, dt_ecu, p_ref_out):
     side's by ``yaw_moment_delay_offset`` plus ``yaw_moment_delay_rate`` times the time
     since: the yaw moment builds slowly enough for the driver to counter-steer (Bosch,
     "Giermomentaufbauverzoegerung"; Burckhardt, Fahrwerktechnik: Radschlupf-
-    Regelsysteme, 1993).
+    Regelsysteme, 1993), less ``yaw_moment_cut`` times the integral of the yaw rate toward
+    the side found high beyond ``yaw_moment_cut_deadband`` (the yaw-rate sensor, as the
+    slip ECU: without it the full split yaw moment spun the car from 100 km/h on a low side
+    of 0.1 and from 120 km/h on 0.3, with the driver steering).
     """
     if ap[AP_GMA_RATE] <= 0.0:
         return
@@ -815,9 +830,24 @@ def _yaw_moment_delay(state, est, ap, dt_ecu, p_ref_out):
         if pl > ap[AP_GMA_RATIO] * other and other > ap[AP_GMA_RATIO] * pl:
             return
         est[E_GMA_TIME] = dt_ecu
+        est[E_GMA_HI] = 1.0 + hi
     else:
         est[E_GMA_TIME] += dt_ecu
     cap = ap[AP_GMA_OFFSET] + ap[AP_GMA_RATE] * est[E_GMA_TIME]
+    # the car turning toward the side found high (its braking pulls that way) faster than
+    # the deadband takes the lead back; the lead grows again at the GMA rate meanwhile
+    hi = int(est[E_GMA_HI]) - 1
+    r_hi = yaw_rate if hi == 0 else -yaw_rate
+    if r_hi > ap[AP_YAW_DEAD]:
+        est[E_YAW_CUT] += ap[AP_YAW_GAIN] * (r_hi - ap[AP_YAW_DEAD]) * dt_ecu
+    est[E_YAW_CUT] = min(est[E_YAW_CUT], cap)
+    if est[E_YAW_CUT] > 0.0:
+        # the cap holds the side found high (with the cut at the whole lead, the two may tie)
+        lo = 1 - hi
+        if p_ref_out[hi] > p_ref_out[lo] + cap - est[E_YAW_CUT]:
+            p_ref_out[hi] = p_ref_out[lo] + cap - est[E_YAW_CUT]
+            state[hi, S_P_REF] = p_ref_out[hi]
+        return
     if p_ref_out[0] > p_ref_out[1] + cap:
         p_ref_out[0] = p_ref_out[1] + cap
         state[0, S_P_REF] = p_ref_out[0]

@@ -203,7 +203,7 @@ def _loop(xv, pv, road, xc, cp, cs, gains, abst, ap, abs_on, abs_slip, t_start, 
                 # with a corner lost the allocation is asymmetric and rear select-low would
                 # hand one rear wheel the other's demand: the rear goes to individual control
                 ab.abs_step(abst, omega, p_fric, ax, mp, ap_lost if sv.any_lost(ss) else ap,
-                            dt_ecu, p_ref, abs_on)
+                            dt_ecu, p_ref, abs_on, xv[ch.YAW_RATE])
             for i in range(4):     # the ABS took pressure away here (for the blending)
                 abs_act[i] = 1.0 if p_ref[i] < p_fric[i] - 0.5e5 else 0.0
             sv.mask_lost(ss, p_ref)

@@ -50,6 +50,8 @@ slip_threshold_min: 0.5
 yaw_moment_delay_offset_bar: 0.0
 yaw_moment_delay_rate_bar_per_s: 0.0
 split_ratio: 0.6
+yaw_moment_cut_bar_per_rad: 0.0
+yaw_moment_cut_deadband_deg_per_s: 2.0
 slip_filter_ms: 0.0
 p_min_deep_slip_bar: 0.0
 deep_slip_release_ms: 0.0

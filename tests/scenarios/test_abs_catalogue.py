@@ -364,36 +364,43 @@ def test_threshold_abs_on_the_low_surface_turns_back_near_the_peak(tmp_path):
     assert share < 0.80 and slip > 0.2, (share, slip)
 
 
-@pytest.mark.parametrize("mu_low", [0.25, 0.1])
-def test_slip_abs_takes_the_split_yaw_moment_back_by_the_yaw_rate_from_100_kmh(tmp_path,
-                                                                            mu_low):
+@pytest.mark.parametrize("abs_type, mu_low, sd_max", [("slip", 0.25, 95.0),
+                                                      ("slip", 0.1, 135.0),
+                                                      ("threshold", 0.1, 140.0)])
+def test_either_ecu_takes_the_split_yaw_moment_back_by_the_yaw_rate_from_100_kmh(
+        tmp_path, abs_type, mu_low, sd_max):
     # Beyond R13-H's 50 km/h: split adhesion from 100 km/h with the preview driver.  The
-    # GMA's bound alone holds the high front wheel back for ~1 s; then the full split yaw
-    # moment spun the car (yaw 153 deg, 17 m off the lane, the wheel at -525 deg) with the
-    # front wheels at their longitudinal peak.  The yaw-rate sensor's integral toward the
-    # high side takes the lead back (yaw_moment_cut_bar_per_rad): no spin, the heading
-    # within 15 deg and the car within 5 m of its lane (measured 7.9 / 11.6 deg, 2.1 / 4.0
-    # m), in 89.5 / 126.7 m.  With the cut off the same stop spins
+    # GMA's bound alone holds the high front wheel back for 1-2 s; then the full split yaw
+    # moment spun the car (slip ECU: yaw 153 deg, 17 m off the lane, the wheel at -525 deg;
+    # threshold ECU on 0.1: 158 deg) with the front wheels at their longitudinal peak.  The
+    # yaw-rate sensor's integral toward the high side takes the lead back
+    # (yaw_moment_cut_bar_per_rad): no spin, the heading within 15 deg and the car within 5
+    # m of its lane (measured: slip 7.9 / 11.6 deg, 2.1 / 4.0 m, 89.5 / 126.7 m; threshold
+    # 7.4 deg, 4.1 m, 134.8 m).  With the cut off the same stop spins
     import yaml
 
+    from controllers import abs as ab
     from controllers import slip_abs as sa
     from scenarios import scenario_from_dict, simulate
 
+    shipped = sa.SLIP_ABS_FILE if abs_type == "slip" else ab.ABS_FILE
+    text = shipped.read_text()
+    assert "\nyaw_moment_cut_bar_per_rad: 3000.0 " in text
     off = tmp_path / "no_yaw_cut.yaml"
-    off.write_text(sa.SLIP_ABS_FILE.read_text().replace("yaw_moment_cut_bar_per_rad: 3000.0",
-                                                        "yaw_moment_cut_bar_per_rad: 0.0"))
-    assert "yaw_moment_cut_bar_per_rad: 0.0" in off.read_text()
+    off.write_text(text.replace("\nyaw_moment_cut_bar_per_rad: 3000.0 ",
+                                "\nyaw_moment_cut_bar_per_rad: 0.0 "))
     src = cat.CATALOGUE_DIR.parent / "mu_split_100.yaml"
     out = {}
     for key, params in (("cut", None), ("off", str(off))):
         d = yaml.safe_load(src.read_text())
         d["road"]["segments"][0]["mu_right"] = mu_low
         d["driver"]["steering"] = "preview"
-        d["abs"] = {"enabled": True, "type": "slip", **({"params": params} if params else {})}
+        d["abs"] = {"enabled": True, "type": abs_type,
+                    **({"params": params} if params else {})}
         d["sim"]["t_end_s"] = 20.0
         out[key] = simulate(scenario_from_dict(d, source=src)).summary()
     cut = out["cut"]
     assert not cut["spun"] and cut["max_yaw_change_deg"] < 15.0
     assert cut["max_lateral_deviation_m"] < 5.0
-    assert cut["stopping_distance_m"] < (95.0 if mu_low == 0.25 else 135.0)
+    assert cut["stopping_distance_m"] < sd_max
     assert out["off"]["spun"]
