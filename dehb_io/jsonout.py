@@ -15,7 +15,7 @@ import os
 from pathlib import PurePath
 from typing import Any
 
-from dehb_io.errors import InputError
+from dehb_io.errors import InputError, shown
 from dehb_io.reading import read_text
 
 NULL_REASON_SUFFIX = "_null_reason"
@@ -87,12 +87,22 @@ def _no_constant(name):
     raise ValueError(f"{name} is not JSON")
 
 
+def _unique_keys(pairs: list) -> dict:
+    """A JSON object whose keys are unique (json keeps the last of a repeated key)."""
+    out = {}
+    for k, v in pairs:
+        if k in out:
+            raise ValueError(f"the key {shown(k)} appears twice in one object")
+        out[k] = v
+    return out
+
+
 def read_json(path, limit: int = 1 << 24, key: str | None = None) -> Any:
     """Parse a JSON file (bounded in size, UTF-8, no NaN tokens); any problem is an
     :class:`~dehb_io.InputError` naming the file and the line."""
     text = read_text(path, limit, key)
     try:
-        return json.loads(text, parse_constant=_no_constant)
+        return json.loads(text, parse_constant=_no_constant, object_pairs_hook=_unique_keys)
     except json.JSONDecodeError as exc:
         raise InputError(path, f"line {exc.lineno}", f"malformed JSON: {exc.msg}") from None
     except ValueError as exc:

@@ -34,6 +34,11 @@ def check_summary(summary, src) -> dict:
     name = summary.get("scenario")
     if not isinstance(name, str) or not name:
         raise InputError(src, "scenario", f"expected the scenario's name, got {shown(name)}")
+    if not name.isprintable() or len(name) > 200:
+        # the name heads compare.md and labels its plots: a line break would start a
+        # Markdown block of its own (dehb run writes safe folder names only)
+        raise InputError(src, "scenario", f"expected a printable name of at most 200 "
+                         f"characters, got {shown(name)}")
     for k in SUMMARY_NUMBERS:
         v = summary.get(k)
         if v is None:

@@ -143,6 +143,10 @@ def _fake_run(d, summary=None, trace=None):
     ('{"scenario": "b", "mfdd_mps2": NaN}', None, "NaN is not JSON"),
     (None, "t_s,vx_mps\n", "column missing"),
     (None, "", "no header"),
+    # a repeated key was read as its last value; a line break in the name started a
+    # Markdown block of its own in compare.md's heading
+    ('{"scenario": "b", "scenario": "c"}', None, "'scenario' appears twice"),
+    ('{"scenario": "b\\n# injected"}', None, "scenario: expected a printable name"),
 ])
 def test_compare_of_a_damaged_run_folder_is_one_line(tmp_path, capsys, summary, trace, needle):
     a = _fake_run(tmp_path / "a")
