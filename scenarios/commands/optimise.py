@@ -96,6 +96,15 @@ MAX_GENERATIONS = 100_000
 
 
 def run(args) -> int:
+    # options that the chosen mode would ignore: refused, not silently dropped
+    if args.objective == "analytic":
+        for opt, value in (("--workers", args.workers), ("--scheduler", args.scheduler)):
+            if value is not None:
+                raise InputError(None, opt, "applies to --objective closed-loop only (the "
+                                 "analytic objectives run in this process)")
+    if args.de and args.method != "ga":
+        raise InputError(None, "--de", f"is --method both; it cannot be combined with "
+                         f"--method {args.method}")
     if args.objective == "closed-loop":
         return _run_closed_loop(args)
     if args.method == "nsga2":

@@ -184,6 +184,9 @@ def test_compare_of_two_sound_runs_writes_valid_json(tmp_path, capsys):
     (["run", ""], "scenario", "an empty name"),
     (["catalogue", "--vehicle", "nope", "--subset", "fast"], "--vehicle", "unknown vehicle"),
     (["optimise", "--method", "de", "--pop", "2"], "--elite", "[0, --pop) = [0, 2)"),
+    # options the chosen mode ignored without a word
+    (["optimise", "--method", "nsga2", "--de"], "--de", "cannot be combined with --method"),
+    (["optimise", "--workers", "2"], "--workers", "applies to --objective closed-loop only"),
 ])
 def test_messages_name_what_the_user_gave(tmp_path, capsys, argv, key, words):
     # an audit's cases: a mistyped name said only "no such file", the catalogue named its
