@@ -1,5 +1,5 @@
 import sys
 
-from scenarios.cli import main
+from dehb_io.launch import main
 
 sys.exit(main())

@@ -194,3 +194,24 @@ def test_messages_name_what_the_user_gave(tmp_path, capsys, argv, key, words):
     assert cli.main([*argv, "--out", str(tmp_path / "o")]) == 2
     _one_line(capsys, key, words)
     assert not (tmp_path / "o").exists()
+
+
+def test_ctrl_c_while_the_packages_load_is_one_line_and_exit_130(monkeypatch, capsys):
+    # the console script imported the CLI (numpy, numba, the kernels) outside any handler:
+    # Ctrl-C in that second printed a 40-line traceback
+    import builtins
+
+    from dehb_io import launch
+
+    real = builtins.__import__
+
+    def importing(name, *args, **kwargs):
+        if name == "scenarios.cli":
+            raise KeyboardInterrupt
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", importing)
+    assert launch.main(["list"]) == 130
+    assert capsys.readouterr().err == "dehb: interrupted\n"
+    monkeypatch.setattr(builtins, "__import__", real)
+    assert launch.main(["list"]) == 0
