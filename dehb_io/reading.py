@@ -79,7 +79,12 @@ _MERGE_TAG = "tag:yaml.org,2002:merge"
 def not_a_file(path: str | os.PathLike) -> str:
     """Why a reference to ``path``, found not to be a regular file, cannot be read: the words
     of :func:`read_bytes`'s own lines (a folder, or nothing there)."""
-    return "is a folder, not a file" if Path(path).is_dir() else "no such file"
+    p = Path(path)
+    if p.is_dir():
+        return "is a folder, not a file"
+    if p.exists():
+        return "not a regular file (a pipe, socket or device)"
+    return "no such file"
 
 
 def read_bytes(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES,

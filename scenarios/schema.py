@@ -604,9 +604,25 @@ def _base_path(value, folder: Path, src) -> Path:
     raise InputError(src, "base", f"no such scenario: {value}")
 
 
+def _text_keys(node, src, path: str = "") -> None:
+    """Every mapping key in a scenario file is text: YAML gives ``1:`` an integer key and
+    ``~:`` a null one, which pydantic reported as ``[1]: Keys should be strings`` (and a
+    key of an overriding file as the base's error)."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            if not isinstance(k, str):
+                raise InputError(src, path or None, f"a key must be text, got {shown(k)} "
+                                 f"({type(k).__name__ if k is not None else 'null'})")
+            _text_keys(v, src, f"{path}.{k}" if path else k)
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            _text_keys(v, src, f"{path}[{i}]")
+
+
 def _with_bases(data, src, folder: Path, chain: tuple[Path, ...]) -> dict:
     """``data`` merged over its chain of bases (each base's own keys dropped)."""
     data = require_mapping(data, src)
+    _text_keys(data, src)
     if data.get("base") is None:
         return dict(data)
     path = _base_path(data["base"], folder, src)

@@ -215,3 +215,18 @@ def test_ctrl_c_while_the_packages_load_is_one_line_and_exit_130(monkeypatch, ca
     assert capsys.readouterr().err == "dehb: interrupted\n"
     monkeypatch.setattr(builtins, "__import__", real)
     assert launch.main(["list"]) == 0
+
+
+def test_compare_of_a_folder_or_pipe_where_the_trace_belongs_says_so(tmp_path, capsys):
+    import os
+
+    a = _fake_run(tmp_path / "a")
+    b = _fake_run(tmp_path / "b")
+    (b / "trace.csv").unlink()
+    (b / "trace.csv").mkdir()
+    assert cli.main(["compare", str(a), str(b), "--out", str(tmp_path / "c")]) == 2
+    _one_line(capsys, "trace.csv: is a folder, not a file")
+    (b / "trace.csv").rmdir()
+    os.mkfifo(b / "trace.csv")
+    assert cli.main(["compare", str(a), str(b), "--out", str(tmp_path / "c")]) == 2
+    _one_line(capsys, "trace.csv: not a regular file (a pipe, socket or device)")

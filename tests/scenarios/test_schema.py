@@ -111,3 +111,16 @@ def test_a_base_that_is_not_a_scenario_mapping_names_the_file_pointing_to_it(tmp
     line = str(exc.value)
     assert line.startswith(str(tmp_path / "b.yaml")) and what in line
     assert line.endswith(f"(referenced by {tmp_path / 's.yaml'}: base)")
+
+
+@pytest.mark.parametrize("text, key, got", [("1: 2\nbase: emergency_130\n", None, "1 (int)"),
+                                            ("base: emergency_130\ndriver: {~: 3}\n",
+                                             "driver", "None (null)")])
+def test_a_key_that_is_not_text_is_named_in_the_file_that_gives_it(tmp_path, text, key, got):
+    # pydantic said "[1]: Keys should be strings", and blamed a base for the file's own key
+    f = tmp_path / "s.yaml"
+    f.write_text(text)
+    with pytest.raises(InputError) as exc:
+        load_scenario(f)
+    assert exc.value.source == str(f) and exc.value.key == key
+    assert exc.value.message == f"a key must be text, got {got}"
