@@ -892,6 +892,11 @@ def run_sweep(spec: str | Path | SweepPlan, out: str | Path, *, workers: int | N
     elif (rec_path.is_file() or (out / "parts").is_dir()) and not resume:
         raise InputError(out, "--out", "holds a sweep already: --resume finishes it, or "
                          "choose another folder")
+    elif resume and out.is_dir() and any(out.iterdir()):
+        # nothing of a sweep there (sweep.json is written before any part), but other files:
+        # a run folder, a typo; a resume does not start a new sweep among them
+        raise InputError(out, "--resume", "holds no sweep to resume (no sweep.json); drop "
+                         "--resume to start one in an empty folder")
 
     parts = _Parts(out, plan)
     done = set(parts.existing().column("run").to_pylist())

@@ -262,6 +262,15 @@ def test_resume_checks_the_files_the_runs_read_and_names_a_damaged_part(tmp_path
     assert len(err.splitlines()) == 1 and str(junk) in err and "delete it" in err
     junk.unlink()
 
+    # a folder that holds no sweep, but other files (a run folder): not resumed into
+    other = tmp_path / "a_run"
+    other.mkdir()
+    (other / "summary.json").write_text("{}")
+    assert main(["sweep", str(spec), "--out", str(other), "--resume", "--workers", "1",
+                 "--no-progress"]) == 2
+    assert "holds no sweep to resume" in capsys.readouterr().err
+    assert sorted(p.name for p in other.iterdir()) == ["summary.json"]
+
     car.write_text(text.replace("mass_kg: 2200.0", "mass_kg: 3500.0"))
     assert main(["sweep", str(spec), "--out", str(out), "--resume", "--workers", "1",
                  "--no-progress"]) == 2
