@@ -22,7 +22,21 @@ def _num(v):
 def sizing_report(design: Design, params: CornerParams, closure: str = "paper") -> dict:
     """The JSON object of ``dehb size --json``: every output of :func:`~actuator.sizing.size`
     (non-finite as ``None``), the supply-limited time to contact, the design in SI and in
-    file units, and each Section 3.3 constraint with its value, limit and verdict."""
+    file units, and each Section 3.3 constraint with its value, limit and verdict.
+
+    ``design``: a :class:`~actuator.params.Design`, or a design's name or file as ``dehb
+    size --design`` takes it.  A design built in Python is held to a design file's ranges
+    (it goes through the file's reader), so a negative bore is one
+    :class:`~dehb_io.InputError` naming ``d_mc_mm``, not a report of numbers."""
+    from actuator.params import design_from_mapping, get_design
+    from dehb_io import InputError
+
+    if isinstance(design, (str, Path)):
+        design = get_design(design)
+    elif not isinstance(design, Design):
+        raise InputError(None, "design", "expected a Design, or a design's name or file, got "
+                         f"{type(design).__name__}")
+    design_from_mapping(design.to_file_dict(), "<design>", design.name)
     out = size(design, params, closure)
     margins = constraint_margins(out, params)
     report = {"design_name": design.name, "closure": closure}

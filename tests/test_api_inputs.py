@@ -102,3 +102,19 @@ def test_an_out_of_range_argument_writes_nothing(tmp_path, call, kwargs, key):
         call(out, **kwargs)
     assert exc.value.key == key
     assert not out.exists()
+
+
+def test_sizing_report_takes_a_name_and_holds_a_python_design_to_the_files_ranges():
+    # a Design built in Python skipped the ranges a design file is held to: a negative
+    # bore gave a report of numbers; a name raised TypeError deep inside
+    import dataclasses
+
+    from actuator.sizing_report import sizing_report
+
+    assert sizing_report("optimised", PARAMS) == sizing_report(get_design("optimised"), PARAMS)
+    bad = dataclasses.replace(get_design("optimised"), d_mc=-0.01)
+    with pytest.raises(InputError) as exc:
+        sizing_report(bad, PARAMS)
+    assert exc.value.key == "d_mc_mm" and "below the minimum" in exc.value.message
+    with pytest.raises(InputError, match="expected a Design"):
+        sizing_report(None, PARAMS)
