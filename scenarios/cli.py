@@ -46,7 +46,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "tune": ("tune", "tune the corner's cascaded PIDs on the linearised corner; margins"),
     "fade": ("fade", "repeated-stop fade test: ten stops from 100 km/h, disc temperatures"),
     "faults": ("faults", "fault catalogue: every fault kind at every corner, 100 km/h stop"),
-    "steps": ("steps", "pressure steps 20/100/150 bar, optimised vs Solution A (Fig. 10-13)"),
+    "steps": ("steps", "pressure steps 20/100/150 bar, optimised vs Solution A (Fig. 10-13) "
+                        "and the BLDC corner"),
     "list": ("list", "the shipped designs, vehicles, tyres, ABS sets and scenarios by name"),
     "schema": ("schema", "the JSON Schema of scenario files (for editors)"),
     "sweep": ("sweep", "a design of experiments over scenario keys on Dask: table and report"),
