@@ -107,7 +107,11 @@ def _judge(row: dict) -> dict:
 
 
 def run_catalogue(progress=None) -> dict:
-    """Run the catalogue; returns the table (the ``catalogue.json`` object)."""
+    """Run every fault kind at every corner on the 100 km/h stop (and the gentle-stop
+    cases); returns the table, the ``catalogue.json`` object of ``dehb faults``: per run
+    the MFDD [m/s^2], the stopping distance [m], the largest distance from the lane [m],
+    the detection and its delay [ms], and each check with its verdict.  ``progress(line)``,
+    when given, is called with one line of text per finished run."""
     from scenarios import simulate
 
     def run(sc):
@@ -228,6 +232,8 @@ def report_markdown(cat: dict) -> str:
 
 
 def write_catalogue(out: Path, cat: dict) -> None:
+    """Write :func:`run_catalogue`'s table into the folder ``out``: ``catalogue.json`` and
+    ``report.md`` (one row per run, each check passed or failed)."""
     out = Path(out)
     atomic_write_text(out / "catalogue.json", json_text(cat, indent=2) + "\n")
     atomic_write_text(out / "report.md", report_markdown(cat))

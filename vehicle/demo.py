@@ -112,7 +112,10 @@ def plot_stop(res: VehicleResult, title: str):
 
 
 def run_demo(vehicle="bev_midsize", tyre="mf", demo_file=DEMO_FILE) -> dict:
-    """Run every case of the demo file; returns ``{case: VehicleResult}``."""
+    """Run every open-loop case of the demo file (``vehicle/params/demo_130kmh_stops.yaml``:
+    brake torques per wheel [N m] from its initial speed ``v0_km_h``) on the named vehicle set
+    and tyre model (``mf`` or ``dugoff``); returns ``{case: VehicleResult}``, the raw traces
+    in SI units.  :func:`write_demo` gives the summaries ``dehb vehicle-demo`` prints."""
     d = load_demo(demo_file)
     return {name: simulate(vehicle, tyre, brake_torque=tb, v0=d["v0"], t_end=d["t_end"],
                            dt=d["dt"])
