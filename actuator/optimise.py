@@ -62,15 +62,8 @@ import numpy as np
 from actuator.params import BOUNDS, DESIGN_VARIABLES, CornerParams, Design
 from actuator.sizing import constraint_margins, size
 from actuator.sizing_report import sizing_report
-from dehb_io import (
-    InputError,
-    check_keys,
-    json_text,
-    one_set,
-    read_yaml,
-    require_mapping,
-    require_number,
-)
+from dehb_io import InputError, check_keys, json_text, read_yaml, require_mapping, require_number
+from dehb_io.writing import one_set
 
 NORMALISATION_FILE = Path(__file__).resolve().parent / "params" / "normalisation.yaml"
 

@@ -78,15 +78,8 @@ import numpy as np
 from actuator.optimise import INTEGER, LOWER, UPPER, _progress, as_design_arrays
 from actuator.params import DESIGN_VARIABLES, CornerParams, Design
 from actuator.sizing import constraint_margins, size
-from dehb_io import (
-    InputError,
-    check_keys,
-    json_text,
-    one_set,
-    read_yaml,
-    require_mapping,
-    require_number,
-)
+from dehb_io import InputError, check_keys, json_text, read_yaml, require_mapping, require_number
+from dehb_io.writing import one_set
 
 PARETO_FILE = Path(__file__).resolve().parent / "params" / "pareto.yaml"
 

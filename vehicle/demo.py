@@ -6,15 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from dehb_io import (
-    InputError,
-    check_keys,
-    json_text,
-    one_set,
-    read_yaml,
-    require_mapping,
-    require_number,
-)
+from dehb_io import InputError, check_keys, json_text, read_yaml, require_mapping, require_number
+from dehb_io.writing import one_set
 from vehicle import chassis as ch
 from vehicle.sim import VehicleResult, simulate
 from vehicle.tyre import tyre_forces
