@@ -58,12 +58,22 @@ def test_no_lower_module_imports_scenarios(pkg):
     assert not {m: v for m, v in bad.items() if v}
 
 
+#: the one exception: the console script's entry point sits in the lightest package so that
+#: Ctrl-C while the rest loads is caught (dehb_io/launch.py); it imports the CLI inside its
+#: handler, and no module of the project imports it but ``python -m scenarios``
+ENTRY = "dehb_io.launch"
+
+
 def test_dehb_io_imports_nothing_of_the_project():
     # its own submodules (dehb_io.reading, dehb_io.errors ...) and nothing else
     bad = {m: {i for i in imps if _top(i) != "dehb_io"}
-           for m, imps in GRAPH.items() if _top(m) == "dehb_io"}
+           for m, imps in GRAPH.items() if _top(m) == "dehb_io" and m != ENTRY}
     assert any(_top(m) == "dehb_io" for m in GRAPH)
     assert not {m: v for m, v in bad.items() if v}
+    assert {i for i in GRAPH[ENTRY] if _top(i) != "dehb_io"} == {"scenarios.cli",
+                                                                 "scenarios.cli.main"}
+    users = {m for m, imps in GRAPH.items() if any(i.startswith(ENTRY) for i in imps)}
+    assert users == {"scenarios.__main__"}
 
 
 def test_the_simulation_does_not_import_the_report_writer():
