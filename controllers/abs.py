@@ -155,6 +155,9 @@ constant           unit    meaning (estimator row ``state[-1]``)
 ``E_ACTIVE_TIME``  s       time with at least one wheel under ABS control (phase > 0)
 ``E_AX_FILT``      m/s^2   the accelerometer reading, low-passed (``accelerometer_filter_ms``)
 ``E_MU_HOLD``      g       the friction the car has shown, peak-held (scales -a)
+``E_GMA_TIME``     s       time since the front axle was found split (0: not split)
+``E_YAW_CUT``      Pa      the split axle's lead taken back by the yaw toward the high side
+``E_GMA_HI``       --      1 + the front wheel found on the high side (0: none)
 =================  ======  ==========================================================
 
 Parameters
