@@ -807,6 +807,18 @@ def abs_step(state, omega, p_driver, ax_meas, p_meas, ap, dt_ecu, p_ref_out, ena
 
 
 @njit(cache=True)
+def split_yaw_cut(cut, yaw_rate, hi, gain, deadband, lead, dt_ecu):
+    """The part of a split front axle's yaw-moment lead [Pa] that the car's yaw has taken
+    back, for both ECUs: ``cut`` grows by ``gain`` [Pa/rad] times the yaw rate [rad/s]
+    toward the side found high ``hi`` (0 FL, 1 FR; a positive yaw rate turns left) beyond
+    ``deadband`` [rad/s], over ``dt_ecu`` [s], and is at most the whole ``lead`` [Pa]."""
+    r_hi = yaw_rate if hi == 0 else -yaw_rate
+    if r_hi > deadband:
+        cut += gain * (r_hi - deadband) * dt_ecu
+    return min(cut, lead)
+
+
+@njit(cache=True)
 def _yaw_moment_delay(state, est, ap, dt_ecu, p_ref_out, yaw_rate):
     """Yaw-moment build-up delay on the front axle (wheel order FL, FR, RL, RR).
 
@@ -840,10 +852,8 @@ def _yaw_moment_delay(state, est, ap, dt_ecu, p_ref_out, yaw_rate):
     # the car turning toward the side found high (its braking pulls that way) faster than
     # the deadband takes the lead back; the lead grows again at the GMA rate meanwhile
     hi = int(est[E_GMA_HI]) - 1
-    r_hi = yaw_rate if hi == 0 else -yaw_rate
-    if r_hi > ap[AP_YAW_DEAD]:
-        est[E_YAW_CUT] += ap[AP_YAW_GAIN] * (r_hi - ap[AP_YAW_DEAD]) * dt_ecu
-    est[E_YAW_CUT] = min(est[E_YAW_CUT], cap)
+    est[E_YAW_CUT] = split_yaw_cut(est[E_YAW_CUT], yaw_rate, hi, ap[AP_YAW_GAIN],
+                                   ap[AP_YAW_DEAD], cap, dt_ecu)
     if est[E_YAW_CUT] > 0.0:
         # the cap holds the side found high (with the cut at the whole lead, the two may tie)
         lo = 1 - hi

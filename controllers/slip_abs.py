@@ -217,6 +217,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from controllers.abs import split_yaw_cut
 from dehb_io import InputError, check_keys, read_yaml, require_mapping, require_number
 
 G = 9.80665
@@ -861,11 +862,10 @@ def slip_abs_step(state, omega, p_driver, ax_meas, yaw_rate, p_meas, sp, dt_ecu,
             # While a cut holds, the cap stays on the side found high: with the cut at the
             # whole lead the two references may tie
             hi = int(est[E_HI]) - 1
-            r_hi = yaw_rate if hi == 0 else -yaw_rate
-            if r_hi > sp[SP_YAW_DEAD]:
-                est[E_YAW_CUT] += sp[SP_YAW_GAIN] * (r_hi - sp[SP_YAW_DEAD]) * dt_ecu
-            est[E_YAW_CUT] = min(est[E_YAW_CUT],
-                                 sp[SP_GMA_OFFSET] + sp[SP_GMA_RATE] * est[E_GMA_T])
+            est[E_YAW_CUT] = split_yaw_cut(est[E_YAW_CUT], yaw_rate, hi, sp[SP_YAW_GAIN],
+                                           sp[SP_YAW_DEAD],
+                                           sp[SP_GMA_OFFSET] + sp[SP_GMA_RATE] * est[E_GMA_T],
+                                           dt_ecu)
             if est[E_YAW_CUT] > 0.0:
                 gma_side = hi
                 p_lo = state[1 - hi, S_P_REF]
