@@ -228,6 +228,10 @@ def write_crosscheck_figures(cc: CrossCheck, out_dir) -> list[Path]:
             for stem, fig in crosscheck_figures(cc).items()]
 
 
+#: the longest hold after each step crosscheck_report and ``dehb crosscheck --hold`` take [s]
+MAX_HOLD_S = 20.0
+
+
 def crosscheck_report(design: Design, params: CornerParams, *, hold_s: float = 2.0,
                       attribute: bool = False) -> tuple[CrossCheck, dict]:
     """:func:`cross_check` and the JSON object of ``dehb crosscheck`` (its summary, plus
@@ -236,7 +240,7 @@ def crosscheck_report(design: Design, params: CornerParams, *, hold_s: float = 2
     ``dehb crosscheck --hold``)."""
     from dehb_io import InputError, require_number
 
-    if not require_number(hold_s, None, "hold_s", 0.0, 20.0) > 0.0:
+    if not require_number(hold_s, None, "hold_s", 0.0, MAX_HOLD_S) > 0.0:
         raise InputError(None, "hold_s", "must be above 0 s")
     cc = cross_check(design, params, hold_s=hold_s)
     report = dict(cc.summary)

@@ -88,6 +88,14 @@ INTEGER = np.array([k == "n_coils" for k in DESIGN_VARIABLES])
 PAPER_POP = 500
 PAPER_P_MUTATION = 0.636
 
+# Bounds of the integer settings (run_ga, run_de and ``dehb optimise`` alike): a 32-bit seed
+# is what numpy's SeedSequence takes per word (a negative one is refused by it);
+# populations and generations 200 times the paper's (500 and ~200) still run in minutes
+# and a few hundred MB, beyond that is a typo.
+MAX_SEED = 2**32 - 1
+MAX_POP = 100_000
+MAX_GENERATIONS = 100_000
+
 
 def fitness_one_over_one_plus(cost):
     """Roulette fitness ``1 / (1 + cost)``: positive, larger for lower cost."""
@@ -261,9 +269,9 @@ def run_ga(params: CornerParams, seed: int, *, pop: int = PAPER_POP, generations
     """
     from dehb_io import require_number
 
-    require_number(seed, None, "seed", 0, 2**32 - 1, integer=True)
-    require_number(generations, None, "generations", 1, 100_000, integer=True)
-    require_number(stall, None, "stall", 1, 100_000, integer=True)
+    require_number(seed, None, "seed", 0, MAX_SEED, integer=True)
+    require_number(generations, None, "generations", 1, MAX_GENERATIONS, integer=True)
+    require_number(stall, None, "stall", 1, MAX_GENERATIONS, integer=True)
     require_number(p_mutation, None, "p_mutation", 0.0, 1.0)
     if pop < 2 or pop % 2:
         raise ValueError("pop must be an even number >= 2")
@@ -340,9 +348,9 @@ def run_de(params: CornerParams, seed: int, *, ranges: dict | None = None,
 
     from dehb_io import require_number
 
-    require_number(seed, None, "seed", 0, 2**32 - 1, integer=True)
-    require_number(maxiter, None, "maxiter", 1, 100_000, integer=True)
-    require_number(popsize, None, "popsize", 1, 100_000, integer=True)
+    require_number(seed, None, "seed", 0, MAX_SEED, integer=True)
+    require_number(maxiter, None, "maxiter", 1, MAX_GENERATIONS, integer=True)
+    require_number(popsize, None, "popsize", 1, MAX_POP, integer=True)
     ranges = load_normalisation() if ranges is None else ranges
     history: list[float] = []
     best: list[np.ndarray] = []

@@ -119,6 +119,11 @@ def plot_sweep(sw: Sweep, title: str = ""):
     return fig
 
 
+#: points per sweep (write_sensitivity and ``dehb sensitivity --points``): 2 make a line;
+#: 10001 resolve any Table 1 range far below its rounding
+POINTS_RANGE = (2, 10001)
+
+
 @one_set()   # the files of one call land together, or none of them
 def write_sensitivity(base: Design, params: CornerParams, out_dir: str | Path,
                       n: int = 101) -> list[Path]:
@@ -128,7 +133,7 @@ def write_sensitivity(base: Design, params: CornerParams, out_dir: str | Path,
     written."""
     from dehb_io import require_number
 
-    require_number(n, None, "n", 2, 10001, integer=True)
+    require_number(n, None, "n", *POINTS_RANGE, integer=True)
     out_dir = Path(out_dir)
     sweeps = sweep_all(base, params, n)
     paths = []

@@ -58,6 +58,12 @@ def step_metrics(r: CornerResult, level_bar: float) -> dict:
     }
 
 
+#: what pressure_steps and ``dehb steps --t-end / --dt`` accept [s]: a step response's length
+#: and the corner's integration step
+T_END_RANGE_S = (0.3, 10.0)
+DT_RANGE_S = (1e-6, 1e-3)
+
+
 def pressure_steps(params: CornerParams, gains_file, designs=DESIGNS, levels=LEVELS_BAR,
                    t_end: float = 1.0, dt: float = 1e-4) -> tuple[dict, dict]:
     """Every design's step to every level: ``({(design, level): CornerResult}, report)``,
@@ -69,8 +75,8 @@ def pressure_steps(params: CornerParams, gains_file, designs=DESIGNS, levels=LEV
     from controllers.pid import load_pid_gains
     from dehb_io import require_number
 
-    require_number(t_end, None, "t_end", 0.3, 10.0)
-    require_number(dt, None, "dt", 1e-6, 1e-3)
+    require_number(t_end, None, "t_end", *T_END_RANGE_S)
+    require_number(dt, None, "dt", *DT_RANGE_S)
 
     results, report = {}, {"levels_bar": list(levels), "designs": {}}
     for name in designs:

@@ -379,6 +379,10 @@ def margins_report(design, params, gx, gp, dt, rule: TuningRule | None = None) -
 # ---- what dehb tune reports and writes ----------------------------------------------------
 
 
+#: the controllers' sampling period tune_report and ``dehb tune --cycle`` accept [s]
+CYCLE_RANGE_S = (1e-5, 0.1)
+
+
 def tune_report(designs=DEFAULT_DESIGNS, params: CornerParams | None = None,
                 cycle: float = 1e-3, check: str | Path | None = None,
                 rule: TuningRule | None = None) -> dict:
@@ -389,7 +393,7 @@ def tune_report(designs=DEFAULT_DESIGNS, params: CornerParams | None = None,
     from actuator.params import load_corner_params
     from dehb_io import require_number
 
-    require_number(cycle, None, "cycle", 1e-5, 0.1)
+    require_number(cycle, None, "cycle", *CYCLE_RANGE_S)
 
     params = params or load_corner_params()
     rule = rule or load_tuning_rule()

@@ -51,7 +51,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from actuator.optimise import INTEGER, LOWER, UPPER, as_design_arrays
+from actuator.optimise import INTEGER, LOWER, MAX_SEED, UPPER, as_design_arrays
 from actuator.params import DESIGN_VARIABLES, CornerParams, Design, get_design
 from actuator.sizing import constraint_margins, size
 from controllers.pid import PID_FILE
@@ -185,7 +185,7 @@ def run_codesign(params: CornerParams, n_designs: int, seed: int, out: str | Pat
 
     if not 1 <= n_designs <= MAX_DESIGNS:
         raise InputError(None, "--designs", f"need 1 .. {MAX_DESIGNS}, got {n_designs}")
-    require_number(seed, None, "seed", 0, 2**32 - 1, integer=True)
+    require_number(seed, None, "seed", 0, MAX_SEED, integer=True)
     X = sample_designs(n_designs, seed, params)
     ref = get_design(REFERENCE)
     designs = [replace(ref, name="c000000")] + [_design(f"c{i + 1:06d}", x)

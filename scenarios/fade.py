@@ -22,6 +22,10 @@ from dehb_io import json_text, one_set, referenced
 from scenarios.schema import Scenario
 
 REACCEL_MPS2 = 3.5
+#: bounds of a series (fade_series and ``dehb fade``): AMS is ten stops, a hundred is a
+#: mountain pass, beyond is a typo; a car re-accelerates at a few m/s^2
+MAX_STOPS = 100
+MAX_REACCEL_MPS2 = 20.0
 
 
 def fade_series(sc: Scenario, n_stops: int = 10, reaccel_mps2: float = REACCEL_MPS2,
@@ -34,8 +38,8 @@ def fade_series(sc: Scenario, n_stops: int = 10, reaccel_mps2: float = REACCEL_M
 
     from dehb_io import InputError, NullBecause, require_number
 
-    require_number(n_stops, None, "n_stops", 1, 100, integer=True)
-    if not require_number(reaccel_mps2, None, "reaccel_mps2", 0.0, 20.0) > 0.0:
+    require_number(n_stops, None, "n_stops", 1, MAX_STOPS, integer=True)
+    if not require_number(reaccel_mps2, None, "reaccel_mps2", 0.0, MAX_REACCEL_MPS2) > 0.0:
         raise InputError(None, "reaccel_mps2", "must be above 0 m/s^2")
     from scenarios import simulate
     from scenarios.result import summarise

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from actuator.crosscheck import crosscheck_report, write_crosscheck_figures
+from actuator.crosscheck import MAX_HOLD_S, crosscheck_report, write_crosscheck_figures
 from actuator.params import CORNER_FILE, get_design, load_corner_params
 from dehb_io import InputError, json_text
 
@@ -42,8 +42,9 @@ def add_arguments(p):
 def run(args) -> int:
     params = load_corner_params(args.params)
     design = get_design(args.design)
-    if not (math.isfinite(args.hold) and 0.0 < args.hold <= 20.0):
-        raise InputError(None, "--hold", f"expected a time in (0, 20] s, got {args.hold!r}")
+    if not (math.isfinite(args.hold) and 0.0 < args.hold <= MAX_HOLD_S):
+        raise InputError(None, "--hold", f"expected a time in (0, {MAX_HOLD_S:g}] s, got "
+                         f"{args.hold!r}")
     try:
         cc, report = crosscheck_report(design, params, hold_s=args.hold,
                                        attribute=args.attribute)

@@ -26,15 +26,20 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from scenarios.fade import REACCEL_MPS2, fade_series, write_fade_outputs
+    from scenarios.fade import (
+        MAX_REACCEL_MPS2,
+        MAX_STOPS,
+        REACCEL_MPS2,
+        fade_series,
+        write_fade_outputs,
+    )
     from scenarios.schema import load_scenario
 
-    # AMS is ten stops; a hundred is a mountain pass, beyond is a typo
-    require_int_arg(args.stops, "--stops", 1, 100, "number of stops")
+    require_int_arg(args.stops, "--stops", 1, MAX_STOPS, "number of stops")
     reaccel = REACCEL_MPS2 if args.reaccel is None else args.reaccel
-    if not 0.0 < reaccel <= 20.0:
-        raise InputError(None, "--reaccel", f"{shown(reaccel)} m/s^2 is outside (0, 20]: a car "
-                         "accelerates at a few m/s^2")
+    if not 0.0 < reaccel <= MAX_REACCEL_MPS2:
+        raise InputError(None, "--reaccel", f"{shown(reaccel)} m/s^2 is outside (0, "
+                         f"{MAX_REACCEL_MPS2:g}]: a car accelerates at a few m/s^2")
     sc = load_scenario(args.scenario)
 
     def show(k, row):

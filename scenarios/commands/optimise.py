@@ -24,6 +24,9 @@ import sys
 from pathlib import Path
 
 from actuator.optimise import (
+    MAX_GENERATIONS,
+    MAX_POP,
+    MAX_SEED,
     NORMALISATION_FILE,
     PAPER_P_MUTATION,
     PAPER_POP,
@@ -85,14 +88,6 @@ def _print(rep: dict) -> None:
         v = "n/a" if c["value"] is None else f"{c['value']:.4g}"
         print(f"  {name:7s} {v:>10s} {c['sense']} {c['limit']:<6g} "
               f"{'ok' if c['satisfied'] else 'VIOLATED'}")
-
-
-# Bounds of the integer options: a 32-bit seed is what numpy's SeedSequence takes per word
-# (a negative one is refused by it); populations and generations 200 times the paper's (500
-# and ~200) still run in minutes and a few hundred MB, beyond that is a typo.
-MAX_SEED = 2**32 - 1
-MAX_POP = 100_000
-MAX_GENERATIONS = 100_000
 
 
 def run(args) -> int:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from actuator.params import CORNER_FILE, get_design, load_corner_params
-from actuator.sensitivity import write_sensitivity
+from actuator.sensitivity import POINTS_RANGE, write_sensitivity
 from dehb_io import InputError, require_int_arg
 
 
@@ -16,8 +16,7 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    # 2 points make a line; 10001 resolve any Table 1 range far below its rounding
-    require_int_arg(args.points, "--points", 2, 10001, "points per sweep")
+    require_int_arg(args.points, "--points", *POINTS_RANGE, "points per sweep")
     params = load_corner_params(args.params)
     base = get_design(args.base, None, "--base")   # the error names this command's flag
     if base.catalogue_motor:

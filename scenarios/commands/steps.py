@@ -8,7 +8,14 @@ from pathlib import Path
 
 from actuator.params import CORNER_FILE, load_corner_params
 from controllers.pid import PID_FILE
-from controllers.steps import DESIGNS, LEVELS_BAR, pressure_steps, write_steps
+from controllers.steps import (
+    DESIGNS,
+    DT_RANGE_S,
+    LEVELS_BAR,
+    T_END_RANGE_S,
+    pressure_steps,
+    write_steps,
+)
 from dehb_io import InputError
 
 
@@ -21,9 +28,10 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    if not (0.3 <= args.t_end <= 10.0) or not math.isfinite(args.t_end):
-        raise InputError(None, "--t-end", f"{args.t_end!r} s is outside 0.3 .. 10 s")
-    if not (1e-6 <= args.dt <= 1e-3):
+    lo, hi = T_END_RANGE_S
+    if not (lo <= args.t_end <= hi) or not math.isfinite(args.t_end):
+        raise InputError(None, "--t-end", f"{args.t_end!r} s is outside {lo:g} .. {hi:g} s")
+    if not (DT_RANGE_S[0] <= args.dt <= DT_RANGE_S[1]):
         raise InputError(None, "--dt", f"{args.dt!r} s is outside 1e-6 .. 1e-3 s")
     out = Path(args.out)
     if out.exists() and not out.is_dir():

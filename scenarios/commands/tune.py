@@ -10,6 +10,7 @@ from pathlib import Path
 from actuator.params import CORNER_FILE, load_corner_params
 from controllers.pid import PID_FILE
 from controllers.tuning import (
+    CYCLE_RANGE_S,
     DEFAULT_DESIGNS,
     TUNING_FILE,
     load_tuning_rule,
@@ -35,7 +36,7 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    if not (1e-5 <= args.cycle <= 0.1):
+    if not (CYCLE_RANGE_S[0] <= args.cycle <= CYCLE_RANGE_S[1]):
         raise InputError(None, "--cycle", f"{args.cycle!r} s is outside 1e-5 .. 0.1 s")
     if args.write and args.check:
         raise InputError(None, "--write", "cannot be combined with --check")
