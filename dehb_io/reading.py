@@ -83,7 +83,7 @@ def not_a_file(path: str | os.PathLike) -> str:
     if p.is_dir():
         return "is a folder, not a file"
     if p.exists():
-        return "not a regular file (a pipe, socket or device)"
+        return "not a regular file (a device, socket or pipe)"   # read_bytes' words
     return "no such file"
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dehb_io import InputError, not_a_file, read_json, read_text, require_mapping, shown
+from dehb_io import InputError, read_json, read_text, require_mapping, shown
 
 CORNERS = ("FL", "FR", "RL", "RR")
 #: summary keys the comparison reads: each a finite number or null (with its reason)
@@ -108,16 +108,14 @@ def load_run(d) -> tuple[dict, dict[str, np.ndarray]]:
     if not d.is_dir():
         raise InputError(d, None, "no such run folder" if not d.exists() else
                          "not a folder (a run folder written by dehb run)")
+    # a summary or trace that is there but not a regular file (a folder, a pipe) is
+    # reported by the reader itself (dehb_io.read_bytes)
     f = d / "summary.json"
-    if f.exists() and not f.is_file():
-        raise InputError(f, None, f"{not_a_file(f)} (a run folder's summary)")
-    if not f.is_file():
+    if not f.exists():
         raise InputError(d, "summary.json", "not a run folder (no summary.json)")
     summary = check_summary(read_json(f, MAX_SUMMARY_BYTES), f)
     tr = d / "trace.csv"
-    if tr.exists() and not tr.is_file():
-        raise InputError(tr, None, f"{not_a_file(tr)} (a run folder's trace)")
-    if not tr.is_file():
+    if not tr.exists():
         raise InputError(d, "trace.csv", "not a run folder (no trace.csv; written unless the "
                          "scenario sets outputs.trace: false)")
     return summary, read_trace_csv(tr)

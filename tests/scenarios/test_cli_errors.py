@@ -229,4 +229,4 @@ def test_compare_of_a_folder_or_pipe_where_the_trace_belongs_says_so(tmp_path, c
     (b / "trace.csv").rmdir()
     os.mkfifo(b / "trace.csv")
     assert cli.main(["compare", str(a), str(b), "--out", str(tmp_path / "c")]) == 2
-    _one_line(capsys, "trace.csv: not a regular file (a pipe, socket or device)")
+    _one_line(capsys, "trace.csv: not a regular file (a device, socket or pipe)")
